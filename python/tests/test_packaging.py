@@ -1,0 +1,43 @@
+"""The FMU archive itself: a valid model description and a binary with the whole FMI 2 API."""
+
+import ctypes
+import pathlib
+import zipfile
+
+from fmpy.validation import validate_fmu
+
+# The FMI 2.0 functions a Co-Simulation FMU exports: 25 common ones and 9 for Co-Simulation.
+FMI2_CS_FUNCTIONS = """
+fmi2GetTypesPlatform fmi2GetVersion fmi2SetDebugLogging fmi2Instantiate fmi2FreeInstance
+fmi2SetupExperiment fmi2EnterInitializationMode fmi2ExitInitializationMode fmi2Terminate fmi2Reset
+fmi2GetReal fmi2GetInteger fmi2GetBoolean fmi2GetString fmi2SetReal fmi2SetInteger fmi2SetBoolean
+fmi2SetString fmi2GetFMUstate fmi2SetFMUstate fmi2FreeFMUstate fmi2SerializedFMUstateSize
+fmi2SerializeFMUstate fmi2DeSerializeFMUstate fmi2GetDirectionalDerivative
+fmi2SetRealInputDerivatives fmi2GetRealOutputDerivatives fmi2DoStep fmi2CancelStep fmi2GetStatus
+fmi2GetRealStatus fmi2GetIntegerStatus fmi2GetBooleanStatus fmi2GetStringStatus
+""".split()
+
+
+def test_validate_fmu_finds_no_problems(fmu_path):
+    assert validate_fmu(str(fmu_path)) == []
+
+
+def test_archive_layout(fmu_path, model_description):
+    identifier = model_description.coSimulation.modelIdentifier
+    with zipfile.ZipFile(fmu_path) as archive:
+        names = set(archive.namelist())
+    assert {"modelDescription.xml", f"binaries/linux64/{identifier}.so", "documentation/index.html"} <= names
+
+
+def test_binary_exports_all_fmi2_cs_functions(unzipdir, model_description):
+    assert len(FMI2_CS_FUNCTIONS) == 34
+    identifier = model_description.coSimulation.modelIdentifier
+    library = ctypes.CDLL(str(pathlib.Path(unzipdir, "binaries", "linux64", identifier + ".so")))
+    missing = [name for name in FMI2_CS_FUNCTIONS if not hasattr(library, name)]
+    assert missing == []
+
+
+def test_version_and_platform(new_slave):
+    slave = new_slave(instantiate=False)
+    assert slave.fmi2GetVersion() == b"2.0"
+    assert slave.fmi2GetTypesPlatform() == b"default"

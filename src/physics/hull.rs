@@ -1,0 +1,294 @@
+//! Hull geometry as strips: hydrostatics (buoyancy of the submerged volume) and strip-theory
+//! drag of the tank and the two nacelles.
+//!
+//! Geometry (seed Table 2, §2.1): the 15 m tank (2.2 m bore) lies along body x with its middle
+//! at the origin; a 15 m wing span runs from each side of the tank to a generator nacelle
+//! (6 m outer, 4 m inner diameter, 4 m long), so the nacelle axes sit at y = ±(1.1 + 15 + 3) =
+//! ±19.1 m. That spacing also reproduces Table 1's roll inertia: two 53 669 kg generators at
+//! 19.1 m give 3.9e7 kg m² of the 4.66e7 kg m². All parts are centred on x = 0, z = 0, so the
+//! centre of buoyancy of the submerged hull is the body origin by construction.
+//!
+//! Displaced volume: tank π·1.1²·15 = 57.02 m³; each nacelle is an annulus (flooded bore)
+//! π(3² − 2²)·4 = 62.83 m³; the wing (5 m chord, 0.6 m thick) has the section area of a NACA
+//! 4-digit thickness form, 0.68505·t·c = 2.0552 m² (the integral of its half-thickness
+//! polynomial, 2·5t·(0.2969·2/3 − 0.1260/2 − 0.3516/3 + 0.2843/4 − 0.1015/5)), over 30 m.
+//!
+//! Drag (Hasankhani et al. 2021, `drag_forces_20m_IBP_v3.m`): tank Cd 0.2 axial on its frontal
+//! disc and 1.0 in cross flow; nacelle ("main body") Cd 0.4 axial on the 6 m disc (the hub
+//! closes the bore to the flow) and 1.0 in cross flow. The wing's forces belong to the wing
+//! model, not here; only its volume is counted.
+//!
+//! Near the surface each strip's buoyancy and drag scale with the submerged fraction of a
+//! circle of the strip's height, taken at the depth of its centre: a sufficient account of a
+//! hull that breaches, which only the unmoored body does.
+
+use super::constants::{GRAVITY, WATER_DENSITY};
+use super::flow::Flow;
+use super::wrench::Wrench;
+use nalgebra::{Rotation3, Vector3};
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+/// A slice of the hull.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Strip {
+    /// Centre, body frame [m].
+    pub centre: Vector3<f64>,
+    /// Unit axis of the member, body frame.
+    pub axis: Vector3<f64>,
+    /// Displaced volume [m³].
+    pub volume: f64,
+    /// Vertical extent used for the submerged fraction [m].
+    pub height: f64,
+    /// Cross-flow drag coefficient times projected area, Cd·D·l [m²]; zero for strips whose
+    /// forces another model computes.
+    pub cross_drag_area: f64,
+}
+
+/// The end of a member that meets axial flow.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct EndFace {
+    pub centre: Vector3<f64>,
+    pub axis: Vector3<f64>,
+    /// Axial drag coefficient times frontal area, Cd·A [m²].
+    pub axial_drag_area: f64,
+    pub height: f64,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Hull {
+    pub strips: Vec<Strip>,
+    pub ends: Vec<EndFace>,
+}
+
+/// Tank: 15 m long, 2.2 m bore (Table 2).
+const TANK_LENGTH: f64 = 15.0;
+const TANK_DIAMETER: f64 = 2.2;
+/// Nacelle (generator): 4 m long, 6 m outer and 4 m inner diameter (Table 2).
+const NACELLE_LENGTH: f64 = 4.0;
+const NACELLE_OUTER: f64 = 6.0;
+const NACELLE_INNER: f64 = 4.0;
+/// Wing: 15 m span each side, 5 m chord, 0.6 m thick (Table 2).
+const WING_SPAN: f64 = 15.0;
+const WING_CHORD: f64 = 5.0;
+const WING_THICKNESS: f64 = 0.6;
+/// Section area of a NACA 4-digit thickness form per unit t·c (see module docs).
+const NACA_AREA_FACTOR: f64 = 0.68505;
+/// Lateral position of the nacelle axes [m] (see module docs).
+pub const NACELLE_Y: f64 = TANK_DIAMETER / 2.0 + WING_SPAN + NACELLE_OUTER / 2.0;
+
+const TANK_CD_AXIAL: f64 = 0.2;
+const TANK_CD_CROSS: f64 = 1.0;
+const NACELLE_CD_AXIAL: f64 = 0.4;
+const NACELLE_CD_CROSS: f64 = 1.0;
+
+/// Strips of one metre or less along each member.
+const STRIP_LENGTH: f64 = 1.0;
+
+impl Hull {
+    pub fn baseline() -> Self {
+        let mut strips = Vec::new();
+        let mut ends = Vec::new();
+        let x = Vector3::x();
+        // Tank.
+        let area = PI * TANK_DIAMETER * TANK_DIAMETER / 4.0;
+        cylinder_strips(
+            &mut strips,
+            Vector3::zeros(),
+            TANK_LENGTH,
+            area,
+            TANK_DIAMETER,
+            TANK_CD_CROSS,
+        );
+        ends.push(EndFace {
+            centre: Vector3::zeros(),
+            axis: x,
+            axial_drag_area: TANK_CD_AXIAL * area,
+            height: TANK_DIAMETER,
+        });
+        // Nacelles.
+        let ring = PI * (NACELLE_OUTER.powi(2) - NACELLE_INNER.powi(2)) / 4.0;
+        for side in [-1.0, 1.0] {
+            let centre = Vector3::new(0.0, side * NACELLE_Y, 0.0);
+            cylinder_strips(
+                &mut strips,
+                centre,
+                NACELLE_LENGTH,
+                ring,
+                NACELLE_OUTER,
+                NACELLE_CD_CROSS,
+            );
+            ends.push(EndFace {
+                centre,
+                axis: x,
+                axial_drag_area: NACELLE_CD_AXIAL * PI * NACELLE_OUTER.powi(2) / 4.0,
+                height: NACELLE_OUTER,
+            });
+        }
+        // Wing volume, from the tank wall to the nacelle wall on each side.
+        let n = (WING_SPAN / STRIP_LENGTH).ceil() as usize;
+        let dl = WING_SPAN / n as f64;
+        let section = NACA_AREA_FACTOR * WING_THICKNESS * WING_CHORD;
+        for side in [-1.0, 1.0] {
+            for i in 0..n {
+                let y = TANK_DIAMETER / 2.0 + (i as f64 + 0.5) * dl;
+                strips.push(Strip {
+                    centre: Vector3::new(0.0, side * y, 0.0),
+                    axis: Vector3::y(),
+                    volume: section * dl,
+                    height: WING_THICKNESS,
+                    cross_drag_area: 0.0,
+                });
+            }
+        }
+        Hull { strips, ends }
+    }
+
+    /// Displaced volume when fully submerged [m³].
+    pub fn volume(&self) -> f64 {
+        self.strips.iter().map(|s| s.volume).sum()
+    }
+
+    /// Buoyancy of the hull at `position` (earth frame) with attitude `rot` (body to earth):
+    /// the wrench in the body frame and the magnitude of the buoyant force [N].
+    pub fn buoyancy(&self, position: &Vector3<f64>, rot: &Rotation3<f64>) -> (Wrench, f64) {
+        let up_in_body = rot.inverse_transform_vector(&-Vector3::z());
+        let mut w = Wrench::default();
+        let mut total = 0.0;
+        for s in &self.strips {
+            let depth = position.z + (rot * s.centre).z;
+            let b = WATER_DENSITY * GRAVITY * s.volume * submerged_fraction(depth, s.height);
+            total += b;
+            w += Wrench::at(&s.centre, up_in_body * b);
+        }
+        (w, total)
+    }
+
+    /// Quadratic drag of the water flowing past the hull, body frame.
+    #[allow(clippy::too_many_arguments)]
+    pub fn drag(
+        &self,
+        position: &Vector3<f64>,
+        rot: &Rotation3<f64>,
+        velocity: &Vector3<f64>,
+        rate: &Vector3<f64>,
+        flow: &Flow,
+        time: f64,
+    ) -> Wrench {
+        let half_rho = 0.5 * WATER_DENSITY;
+        let relative = |c: &Vector3<f64>| -> (Vector3<f64>, f64) {
+            let p = position + rot * c;
+            let water = rot.inverse_transform_vector(&flow.velocity(&p, time));
+            (water - velocity - rate.cross(c), p.z)
+        };
+        let mut w = Wrench::default();
+        for s in self.strips.iter().filter(|s| s.cross_drag_area > 0.0) {
+            let (u, depth) = relative(&s.centre);
+            let normal = u - s.axis * u.dot(&s.axis);
+            let k = half_rho * s.cross_drag_area * submerged_fraction(depth, s.height);
+            w += Wrench::at(&s.centre, normal * (k * normal.norm()));
+        }
+        for e in &self.ends {
+            let (u, depth) = relative(&e.centre);
+            let ua = u.dot(&e.axis);
+            let k = half_rho * e.axial_drag_area * submerged_fraction(depth, e.height);
+            w += Wrench::at(&e.centre, e.axis * (k * ua * ua.abs()));
+        }
+        w
+    }
+}
+
+/// Adds strips of at most STRIP_LENGTH along a member on body x centred at `centre`.
+fn cylinder_strips(
+    strips: &mut Vec<Strip>,
+    centre: Vector3<f64>,
+    length: f64,
+    section: f64,
+    diameter: f64,
+    cd_cross: f64,
+) {
+    let n = (length / STRIP_LENGTH).ceil() as usize;
+    let dl = length / n as f64;
+    for i in 0..n {
+        let x = -length / 2.0 + (i as f64 + 0.5) * dl;
+        strips.push(Strip {
+            centre: centre + Vector3::new(x, 0.0, 0.0),
+            axis: Vector3::x(),
+            volume: section * dl,
+            height: diameter,
+            cross_drag_area: cd_cross * diameter * dl,
+        });
+    }
+}
+
+/// Submerged area fraction of a circle of diameter `height` whose centre is at `depth`
+/// (positive down) below a flat free surface at depth 0.
+pub fn submerged_fraction(depth: f64, height: f64) -> f64 {
+    let r = height / 2.0;
+    if depth >= r {
+        1.0
+    } else if depth <= -r {
+        0.0
+    } else {
+        // Half-angle of the submerged segment, measured at the centre.
+        let theta = 2.0 * (-depth / r).acos();
+        (theta - theta.sin()) / (2.0 * PI)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn submerged_fraction_is_monotonic_and_half_at_the_centre() {
+        assert_eq!(submerged_fraction(2.0, 2.0), 1.0);
+        assert_eq!(submerged_fraction(-2.0, 2.0), 0.0);
+        assert!((submerged_fraction(0.0, 2.0) - 0.5).abs() < 1e-15);
+        let mut last = 0.0;
+        for i in 0..=100 {
+            let f = submerged_fraction(-1.0 + 0.02 * i as f64, 2.0);
+            assert!(f >= last);
+            last = f;
+        }
+    }
+
+    #[test]
+    fn displaced_volume_by_hand() {
+        let tank = PI * 1.1 * 1.1 * 15.0;
+        let nacelles = 2.0 * PI * (9.0 - 4.0) * 4.0;
+        let wing = 30.0 * 0.68505 * 0.6 * 5.0;
+        assert!((Hull::baseline().volume() - (tank + nacelles + wing)).abs() < 1e-9);
+    }
+
+    #[test]
+    fn submerged_centre_of_buoyancy_is_the_origin() {
+        let hull = Hull::baseline();
+        let rot =
+            crate::physics::frames::body_to_earth(&crate::physics::frames::attitude(0.1, 0.2, 0.3));
+        let (w, b) = hull.buoyancy(&Vector3::new(0.0, 0.0, 100.0), &rot);
+        assert!((b - WATER_DENSITY * GRAVITY * hull.volume()).abs() < 1e-6);
+        assert!(w.moment.norm() < 1e-6 * b);
+    }
+
+    #[test]
+    fn cross_flow_drag_on_the_level_hull_by_hand() {
+        // Water 1 m/s downward past the level body at rest: the drag pushes the body down
+        // with ½ρ·Cd·(projected area)·1², tank 2.2 × 15 and two nacelles 6 × 4 at Cd 1.
+        let hull = Hull::baseline();
+        let rot =
+            crate::physics::frames::body_to_earth(&crate::physics::frames::attitude(0.0, 0.0, 0.0));
+        let still = Flow { speed: 0.0 };
+        let up = hull.drag(
+            &Vector3::new(0.0, 0.0, 80.0),
+            &rot,
+            &Vector3::new(0.0, 0.0, -1.0),
+            &Vector3::zeros(),
+            &still,
+            0.0,
+        );
+        let expected = 0.5 * WATER_DENSITY * (2.2 * 15.0 + 2.0 * 6.0 * 4.0);
+        assert!((up.force.z - expected).abs() < 1e-6 * expected);
+        assert!(up.force.x.abs() < 1e-9 && up.moment.norm() < 1e-6);
+    }
+}

@@ -1,0 +1,84 @@
+//! Newton–Euler equations of the 6-DOF main body about the body origin (the centre of
+//! buoyancy), with the centre of gravity offset by the ballast water: the seed's eq. (1) in the
+//! general form for an origin other than the CG (Fossen, *Handbook of Marine Craft
+//! Hydrodynamics*, 2011, eq. 3.43–3.45). With the CG at the origin it reduces to the seed's
+//! m v̇ = F − m ω×v and I ω̇ = M − ω×(Iω).
+
+use super::mass::MassProperties;
+use super::wrench::Wrench;
+use nalgebra::{Quaternion, SVector, UnitQuaternion, Vector3, Vector6};
+
+/// Length of the body state vector: position (3), attitude quaternion (4), velocity (3) and
+/// angular rate (3).
+pub const BODY_STATES: usize = 13;
+
+pub type BodyVector = SVector<f64, BODY_STATES>;
+
+/// The body's state. Position in the earth frame; attitude q maps body vectors to earth;
+/// velocity and rate in the body frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BodyState {
+    pub position: Vector3<f64>,
+    pub attitude: UnitQuaternion<f64>,
+    pub velocity: Vector3<f64>,
+    pub rate: Vector3<f64>,
+}
+
+impl BodyState {
+    pub fn to_vector(&self) -> BodyVector {
+        let q = self.attitude.quaternion();
+        let mut x = BodyVector::zeros();
+        x.fixed_rows_mut::<3>(0).copy_from(&self.position);
+        x[3] = q.w;
+        x[4] = q.i;
+        x[5] = q.j;
+        x[6] = q.k;
+        x.fixed_rows_mut::<3>(7).copy_from(&self.velocity);
+        x.fixed_rows_mut::<3>(10).copy_from(&self.rate);
+        x
+    }
+
+    /// Reads a state vector; the quaternion is normalised (RK4 stages drift off the unit
+    /// sphere at O(h⁵)).
+    pub fn from_vector(x: &BodyVector) -> Self {
+        BodyState {
+            position: x.fixed_rows::<3>(0).into_owned(),
+            attitude: UnitQuaternion::from_quaternion(Quaternion::new(x[3], x[4], x[5], x[6])),
+            velocity: x.fixed_rows::<3>(7).into_owned(),
+            rate: x.fixed_rows::<3>(10).into_owned(),
+        }
+    }
+
+    /// Velocity of the body origin in the earth frame.
+    pub fn earth_velocity(&self) -> Vector3<f64> {
+        self.attitude * self.velocity
+    }
+}
+
+/// Time derivative of the body state under `load` (body frame, about the origin).
+pub fn derivative(s: &BodyState, mass: &MassProperties, load: &Wrench) -> BodyVector {
+    let (v, w) = (&s.velocity, &s.rate);
+    let m = mass.mass;
+    let rg = &mass.cg;
+    // Coriolis and centripetal terms of the rigid body, C(ν)ν.
+    let coriolis_force = w.cross(v) * m + w.cross(&w.cross(rg)) * m;
+    let coriolis_moment = w.cross(&(mass.inertia * w)) + rg.cross(&w.cross(v)) * m;
+    let rhs = Vector6::new(
+        load.force.x - coriolis_force.x,
+        load.force.y - coriolis_force.y,
+        load.force.z - coriolis_force.z,
+        load.moment.x - coriolis_moment.x,
+        load.moment.y - coriolis_moment.y,
+        load.moment.z - coriolis_moment.z,
+    );
+    let acc = mass.inverse * rhs;
+    let q_dot = s.attitude.quaternion() * Quaternion::from_imag(*w) * 0.5;
+    let mut dx = BodyVector::zeros();
+    dx.fixed_rows_mut::<3>(0).copy_from(&s.earth_velocity());
+    dx[3] = q_dot.w;
+    dx[4] = q_dot.i;
+    dx[5] = q_dot.j;
+    dx[6] = q_dot.k;
+    dx.fixed_rows_mut::<6>(7).copy_from(&acc);
+    dx
+}

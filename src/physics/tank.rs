@@ -1,0 +1,43 @@
+//! The two-chamber variable-buoyancy tank.
+//!
+//! Layout (seed Table 2): the 15 m tank holds a 6 m ballast section, a 3 m electronics section
+//! and a second 6 m ballast section, fore to aft; the 40 m³ tank volume is two chambers of
+//! 20 m³ (a 6 m section of the 2.2 m bore holds 22.8 m³ gross). The tank's middle is the body
+//! origin, so the chamber centres sit at x = ±(3/2 + 6/2) = ±4.5 m on the tank axis.
+//!
+//! The hull displaces the same volume whatever the fill: water let into a chamber adds mass,
+//! not buoyancy. Neglected: the free surface inside a part-filled chamber (the water is a point
+//! mass at the chamber centre), sloshing, and the momentum of water entering or leaving.
+
+use super::constants::WATER_DENSITY;
+use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BallastTank {
+    /// Volume of each chamber [m³].
+    pub chamber_volume: f64,
+    /// Centre of the fore chamber, body frame [m].
+    pub fore_centre: Vector3<f64>,
+    /// Centre of the aft chamber, body frame [m].
+    pub aft_centre: Vector3<f64>,
+}
+
+impl BallastTank {
+    pub fn baseline() -> Self {
+        BallastTank {
+            chamber_volume: 20.0,
+            fore_centre: Vector3::new(4.5, 0.0, 0.0),
+            aft_centre: Vector3::new(-4.5, 0.0, 0.0),
+        }
+    }
+
+    /// Water masses [kg] and their positions for fill fractions in [0, 1].
+    pub fn water(&self, fill_fore: f64, fill_aft: f64) -> [(f64, Vector3<f64>); 2] {
+        let m = WATER_DENSITY * self.chamber_volume;
+        [
+            (m * fill_fore, self.fore_centre),
+            (m * fill_aft, self.aft_centre),
+        ]
+    }
+}

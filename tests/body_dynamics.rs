@@ -1,0 +1,204 @@
+//! The free body of the FMU-foundation issue against hand calculations from seed Tables 1–2.
+
+use dual_rotor_oct::model::{Inputs, Options, Parameters, Simulation};
+use dual_rotor_oct::physics::frames;
+use dual_rotor_oct::physics::rigid_body::BodyState;
+use nalgebra::Vector3;
+use std::f64::consts::PI;
+
+const RHO: f64 = 1030.0;
+const G: f64 = 9.80665;
+const DRY_MASS: f64 = 218_680.0;
+
+/// Hull volume from Table 2: tank π·1.1²·15, two annular nacelles π(3² − 2²)·4, and a 30 m wing
+/// of 5 m chord whose 12 % section has area 0.68505·t·c.
+fn hull_volume() -> f64 {
+    PI * 1.1 * 1.1 * 15.0 + 2.0 * PI * (9.0 - 4.0) * 4.0 + 30.0 * 0.68505 * 0.6 * 5.0
+}
+
+/// Fills with zero net buoyancy and the CG straight below the CB: the water volume makes up
+/// the mass deficit, and its fore–aft split cancels the dry CG's −0.0023 m offset about the
+/// chambers at ±4.5 m.
+fn neutral_fills() -> (f64, f64) {
+    let water = hull_volume() - DRY_MASS / RHO;
+    let split = DRY_MASS * 0.0023 / (RHO * 4.5);
+    ((water + split) / 40.0, (water - split) / 40.0)
+}
+
+fn simulation(fills: (f64, f64), flow: f64, step: f64) -> Simulation {
+    let p = Parameters {
+        initial_depth: 75.0,
+        solver_step: step,
+    };
+    let i = Inputs {
+        flow_speed: flow,
+        fill_fore: fills.0,
+        fill_aft: fills.1,
+    };
+    Simulation::new(p, i, 0.0).unwrap()
+}
+
+fn with_attitude(sim: &mut Simulation, roll: f64, pitch: f64, v: Vector3<f64>, w: Vector3<f64>) {
+    let mut b = sim.body();
+    b.attitude = frames::attitude(roll, pitch, 0.0);
+    b.velocity = v;
+    b.rate = w;
+    sim.set_body(&b);
+}
+
+#[test]
+fn net_buoyancy_at_half_fill_by_hand() {
+    // V = 57.020 + 125.664 + 61.655 = 244.338 m³, B = ρ g V = 2 468 023 N.
+    // Weight: (218 680 kg dry + 2 × 10 m³ × 1030 kg/m³ water) g = 239 280 · 9.80665 = 2 346 535 N.
+    // Net: +121 487 N, upward.
+    let sim = simulation((0.5, 0.5), 1.6, 0.02);
+    assert!(
+        (sim.net_buoyancy() - 121_487.3).abs() < 1.0,
+        "{}",
+        sim.net_buoyancy()
+    );
+    let hand = RHO * G * hull_volume() - (DRY_MASS + 20.0 * RHO) * G;
+    assert!((sim.net_buoyancy() - hand).abs() < 1e-6);
+}
+
+#[test]
+fn full_and_empty_tanks_bracket_neutral() {
+    assert!(simulation((1.0, 1.0), 0.0, 0.02).net_buoyancy() < 0.0);
+    assert!(simulation((0.0, 0.0), 0.0, 0.02).net_buoyancy() > 0.0);
+}
+
+#[test]
+fn still_water_with_neutral_trim_stays_put() {
+    let mut sim = simulation(neutral_fills(), 0.0, 0.02);
+    assert!(sim.net_buoyancy().abs() < 1e-3);
+    sim.advance(600.0).unwrap();
+    let o = sim.outputs();
+    assert!(
+        (o.depth - 75.0).abs() < 1e-6 && o.x.abs() < 1e-9 && o.y.abs() < 1e-9,
+        "{o:?}"
+    );
+    assert!(
+        o.pitch.abs() < 1e-9 && o.roll.abs() < 1e-9 && o.yaw.abs() < 1e-9,
+        "{o:?}"
+    );
+}
+
+/// Period of the first few pitch oscillations, from upward zero crossings.
+fn pitch_period(sim: &mut Simulation, cycles: usize) -> f64 {
+    let dt = 0.01;
+    let mut crossings = Vec::new();
+    let mut last = sim.outputs().pitch;
+    while crossings.len() < cycles + 1 {
+        sim.advance(dt).unwrap();
+        let p = sim.outputs().pitch;
+        if last < 0.0 && p >= 0.0 {
+            // Linear interpolation of the crossing time.
+            crossings.push(sim.time() - dt * p / (p - last));
+        }
+        last = p;
+        assert!(sim.time() < 1000.0, "no oscillation");
+    }
+    (crossings[cycles] - crossings[0]) / cycles as f64
+}
+
+#[test]
+fn small_pitch_oscillation_period_matches_the_hand_formula() {
+    let fills = neutral_fills();
+    let mut sim = simulation(fills, 0.0, 0.02);
+    sim.set_options(Options { hull_drag: false });
+    with_attitude(
+        &mut sim,
+        0.0,
+        1f64.to_radians(),
+        Vector3::zeros(),
+        Vector3::zeros(),
+    );
+    let measured = pitch_period(&mut sim, 4);
+    // By hand: the free body turns about its CG under the restoring moment W·BG·θ.
+    // Water masses ρ·20·f at x = ±4.5 m; dry CG at z = 0.057 m below the CB.
+    let (wf, wa) = (RHO * 20.0 * fills.0, RHO * 20.0 * fills.1);
+    let m = DRY_MASS + wf + wa;
+    let xg = (DRY_MASS * -0.0023 + (wf - wa) * 4.5) / m;
+    let zg = DRY_MASS * 0.057 / m;
+    let iyy_origin =
+        1.46e6 + DRY_MASS * (0.0023f64.powi(2) + 0.057f64.powi(2)) + (wf + wa) * 4.5 * 4.5;
+    let iyy_cg = iyy_origin - m * (xg * xg + zg * zg);
+    let hand = 2.0 * PI * (iyy_cg / (m * G * zg)).sqrt();
+    eprintln!("pitch period: measured {measured:.3} s, hand {hand:.3} s");
+    assert!(
+        (measured - hand).abs() < 0.01 * hand,
+        "measured {measured} s, hand {hand} s"
+    );
+}
+
+fn perturbed(step: f64) -> Simulation {
+    let mut sim = simulation(neutral_fills(), 0.0, step);
+    sim.set_options(Options { hull_drag: false });
+    with_attitude(
+        &mut sim,
+        3f64.to_radians(),
+        5f64.to_radians(),
+        Vector3::new(0.2, 0.1, -0.05),
+        Vector3::new(0.01, 0.02, 0.005),
+    );
+    sim
+}
+
+#[test]
+fn energy_is_conserved_without_drag() {
+    let mut sim = perturbed(0.02);
+    let e0 = sim.energy();
+    let b = sim.body();
+    // Kinetic part alone: the same body at rest has only the potential.
+    let mut rest = perturbed(0.02);
+    let mut r = rest.body();
+    r.velocity = Vector3::zeros();
+    r.rate = Vector3::zeros();
+    rest.set_body(&r);
+    let kinetic = e0 - rest.energy();
+    assert!(kinetic > 1e3, "{kinetic}");
+    let mut worst: f64 = 0.0;
+    for _ in 0..200 {
+        sim.advance(1.0).unwrap();
+        worst = worst.max((sim.energy() - e0).abs());
+    }
+    assert!(
+        worst < 1e-6 * kinetic,
+        "energy drift {worst} J of {kinetic} J"
+    );
+    assert!(b.position != sim.body().position);
+}
+
+#[test]
+fn body_integration_converges_at_fourth_order() {
+    let state_at = |step: f64| -> BodyState {
+        let mut sim = perturbed(step);
+        sim.advance(20.0).unwrap();
+        sim.body()
+    };
+    let reference = state_at(0.0025);
+    let err = |step: f64| -> f64 {
+        let s = state_at(step);
+        (s.position - reference.position).norm() + 10.0 * s.attitude.angle_to(&reference.attitude)
+    };
+    let (e1, e2) = (err(0.08), err(0.04));
+    let order = (e1 / e2).log2();
+    assert!(
+        (order - 4.0).abs() < 0.3,
+        "observed order {order} ({e1}, {e2})"
+    );
+}
+
+#[test]
+fn free_body_in_the_current_drifts_and_floats_up() {
+    // Not moored: at 50/50 the +121 kN net buoyancy lifts the body to the surface, where it
+    // floats with part of the hull above water, and drag carries it along with the current.
+    let mut sim = simulation((0.5, 0.5), 1.6, 0.02);
+    sim.advance(1200.0).unwrap();
+    let o = sim.outputs();
+    // Quadratic drag damps the last of the drift and of the heave slowly, hence the margins.
+    assert!((o.velocity_x - 1.6).abs() < 0.05, "{o:?}");
+    assert!(o.depth < 3.0 && o.depth > 0.0, "{o:?}");
+    assert!(o.net_buoyancy.abs() < 0.05 * 121_487.0, "{o:?}");
+    assert!(o.x > 1500.0, "{o:?}");
+}

@@ -1,0 +1,176 @@
+//! `cargo xtask setup`: make a fresh machine ready, idempotently.
+//!
+//! - libclang: the `fmi` crate (a dev-dependency used by tests/fmi_import.rs) depends on
+//!   `fmi-sys`, whose build script runs bindgen, which loads libclang at build time.
+//! - `.venv`: the Python environment for the demo and the FMPy tests, from
+//!   `python/requirements.txt`; a stamp file skips the install while the requirements are
+//!   unchanged.
+
+use crate::{exec, root, Result};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+pub fn run() -> Result {
+    ensure_libclang()?;
+    ensure_venv()?;
+    Ok(())
+}
+
+/// The venv's interpreter.
+pub fn venv_python() -> PathBuf {
+    root().join(".venv/bin/python")
+}
+
+fn ensure_libclang() -> Result {
+    if !bindgen_in_lockfile() {
+        return Ok(());
+    }
+    if let Some(found) = find_libclang() {
+        eprintln!("xtask: libclang found at {}", found.display());
+        return Ok(());
+    }
+    if !is_root() {
+        return Err(
+            "libclang is needed to build the `fmi` dev-dependency (fmi-sys runs bindgen) \
+                    and none was found; install it with `sudo apt-get install -y libclang-dev` \
+                    (Debian/Ubuntu) or point LIBCLANG_PATH at the directory holding libclang.so"
+                .into(),
+        );
+    }
+    eprintln!("xtask: libclang not found; installing libclang-dev with apt-get");
+    exec(apt().arg("update"))?;
+    exec(apt().args(["install", "-y", "--no-install-recommends", "libclang-dev"]))?;
+    find_libclang()
+        .map(|_| ())
+        .ok_or_else(|| "libclang-dev was installed but no libclang*.so was found".to_string())
+}
+
+fn apt() -> Command {
+    let mut cmd = Command::new("apt-get");
+    // CI has no stdin: never let debconf ask anything.
+    cmd.env("DEBIAN_FRONTEND", "noninteractive");
+    cmd
+}
+
+/// Whether anything in the dependency graph builds with bindgen (and so needs libclang).
+fn bindgen_in_lockfile() -> bool {
+    std::fs::read_to_string(root().join("Cargo.lock"))
+        // Without a lock file we cannot tell; assume it is needed, as it is today.
+        .map_or(true, |lock| lock.contains("name = \"bindgen\""))
+}
+
+fn is_root() -> bool {
+    Command::new("id")
+        .arg("-u")
+        .output()
+        .map(|out| String::from_utf8_lossy(&out.stdout).trim() == "0")
+        .unwrap_or(false)
+}
+
+/// Looks where clang-sys looks: LIBCLANG_PATH, `llvm-config --libdir` and the usual library
+/// directories. libclang-cpp is a different library and does not count.
+fn find_libclang() -> Option<PathBuf> {
+    let mut dirs: Vec<PathBuf> = Vec::new();
+    if let Some(path) = std::env::var_os("LIBCLANG_PATH") {
+        let path = PathBuf::from(path);
+        if path.is_file() {
+            return Some(path);
+        }
+        dirs.push(path);
+    }
+    if let Ok(out) = Command::new("llvm-config").arg("--libdir").output() {
+        let dir = String::from_utf8_lossy(&out.stdout).trim().to_string();
+        if !dir.is_empty() {
+            dirs.push(dir.into());
+        }
+    }
+    for parent in [
+        "/usr/lib",
+        "/usr/lib64",
+        "/usr/local/lib",
+        "/usr/local/lib64",
+    ] {
+        dirs.push(parent.into());
+        for sub in subdirs(Path::new(parent)) {
+            let name = sub
+                .file_name()
+                .unwrap_or_default()
+                .to_string_lossy()
+                .into_owned();
+            if name.starts_with("llvm") {
+                dirs.push(sub.join("lib"));
+            } else if name.ends_with("-linux-gnu") {
+                dirs.push(sub);
+            }
+        }
+    }
+    dirs.iter().find_map(|dir| libclang_in(dir))
+}
+
+fn subdirs(dir: &Path) -> Vec<PathBuf> {
+    std::fs::read_dir(dir)
+        .map(|entries| {
+            entries
+                .flatten()
+                .map(|e| e.path())
+                .filter(|p| p.is_dir())
+                .collect()
+        })
+        .unwrap_or_default()
+}
+
+fn libclang_in(dir: &Path) -> Option<PathBuf> {
+    std::fs::read_dir(dir)
+        .ok()?
+        .flatten()
+        .map(|e| e.path())
+        .find(|path| {
+            let name = path.file_name().unwrap_or_default().to_string_lossy();
+            name.starts_with("libclang")
+                && !name.starts_with("libclang-cpp")
+                && (name.ends_with(".so") || name.contains(".so."))
+        })
+}
+
+fn ensure_venv() -> Result {
+    let requirements_path = root().join("python/requirements.txt");
+    let requirements = std::fs::read_to_string(&requirements_path)
+        .map_err(|e| format!("cannot read {}: {e}", requirements_path.display()))?;
+    let venv = root().join(".venv");
+    let python = venv_python();
+    if !python.exists() {
+        let base = std::env::var("PYTHON").unwrap_or_else(|_| "python3".into());
+        exec(Command::new(&base).args(["-m", "venv"]).arg(&venv))
+            .map_err(|e| format!("{e}; Python 3.11 with the venv module is required (set PYTHON to use another interpreter)"))?;
+    }
+    let stamp = venv.join("requirements.stamp");
+    if std::fs::read_to_string(&stamp).ok().as_deref() == Some(requirements.as_str())
+        && imports_ok(&python)
+    {
+        eprintln!("xtask: .venv is up to date");
+        return Ok(());
+    }
+    exec(
+        Command::new(&python)
+            .args([
+                "-m",
+                "pip",
+                "install",
+                "--disable-pip-version-check",
+                "-q",
+                "-r",
+            ])
+            .arg(&requirements_path),
+    )?;
+    std::fs::write(&stamp, requirements)
+        .map_err(|e| format!("cannot write {}: {e}", stamp.display()))
+}
+
+/// A cheap check that the stamped venv still works (its base interpreter may have moved).
+fn imports_ok(python: &Path) -> bool {
+    Command::new(python)
+        .args(["-c", "import fmpy, numpy, matplotlib, pytest"])
+        .output()
+        .map(|out| out.status.success())
+        .unwrap_or(false)
+}

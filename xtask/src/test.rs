@@ -1,0 +1,28 @@
+//! `cargo xtask test`: every test the project has, Rust and Python, against a fresh FMU.
+
+use crate::{cargo, exec, root, setup, Result};
+use std::process::Command;
+
+pub fn run() -> Result {
+    setup::run()?;
+    // tests/fmi_import.rs and python/tests both load target/fmu/DualRotorOCT.fmu.
+    let fmu = crate::fmu::run()?;
+    eprintln!("xtask: FMU at {}", fmu.display());
+    // Run both suites even if the first fails, so one run reports everything.
+    let rust = exec(cargo().args(["test", "--workspace"]));
+    let python = exec(
+        Command::new(setup::venv_python())
+            .current_dir(root())
+            .env("MPLBACKEND", "Agg")
+            .env("DUAL_ROTOR_OCT_FMU", &fmu)
+            .args(["-m", "pytest", "python/tests", "-q"]),
+    );
+    match (rust, python) {
+        (Ok(()), Ok(())) => Ok(()),
+        (rust, python) => Err([rust.err(), python.err()]
+            .into_iter()
+            .flatten()
+            .collect::<Vec<_>>()
+            .join("; ")),
+    }
+}
