@@ -58,6 +58,21 @@ pub const MODEL_DESCRIPTION_XML: &str =
 pub const DOCUMENTATION_HTML: &str = include_str!(concat!(env!("OUT_DIR"), "/index.html"));
 
 /// Position of the variable with value reference `vr` in [`VARIABLES`].
-pub fn index_of(vr: u32) -> Option<usize> {
-    VARIABLES.iter().position(|v| v.vr == vr)
+pub const fn index_of(vr: u32) -> Option<usize> {
+    let mut i = 0;
+    while i < VARIABLES.len() {
+        if VARIABLES[i].vr == vr {
+            return Some(i);
+        }
+        i += 1;
+    }
+    None
+}
+
+/// Position of a variable that must exist; used in constants, so a missing one fails the build.
+pub const fn slot(vr: u32) -> usize {
+    match index_of(vr) {
+        Some(i) => i,
+        None => panic!("value reference not in the variable table"),
+    }
 }

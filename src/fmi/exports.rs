@@ -1,0 +1,616 @@
+//! The 34 functions of an FMI 2.0 Co-Simulation FMU with the C ABI. Each one goes through
+//! [`call`]: a null check, the allowed-state check of the state machine in one place, a panic
+//! guard, and a log line for every status other than fmi2OK.
+#![allow(non_snake_case)]
+#![allow(clippy::missing_safety_doc)]
+
+use super::instance::Instance;
+use super::logger::{Logger, CATEGORY_CALLS};
+use super::snapshot::Core;
+use super::state::{Call, State};
+use super::types::*;
+use super::uri::resource_path;
+use super::variables::{VarType, GUID};
+use libc::{c_char, c_int, size_t};
+use std::ffi::CStr;
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::ptr;
+
+type Outcome = Result<Status, String>;
+
+fn panic_text(p: &Box<dyn std::any::Any + Send>) -> String {
+    p.downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| p.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "unknown panic".into())
+}
+
+/// Runs `f` on the instance behind `c` if `call` is allowed in its state.
+unsafe fn call(c: Fmi2Component, which: Call, f: impl FnOnce(&mut Instance) -> Outcome) -> c_int {
+    if c.is_null() {
+        return Status::Error as c_int;
+    }
+    let inst = &mut *(c as *mut Instance);
+    if !which.allowed_in(inst.core.state) {
+        let msg = format!(
+            "illegal call sequence: not allowed in state {:?}",
+            inst.core.state
+        );
+        inst.report(Status::Error, which, &msg);
+        return Status::Error as c_int;
+    }
+    if inst.logger.is_enabled(CATEGORY_CALLS) {
+        inst.logger.log(Status::Ok, CATEGORY_CALLS, which.name());
+    }
+    match catch_unwind(AssertUnwindSafe(|| f(inst))) {
+        Ok(Ok(status)) => status as c_int,
+        Ok(Err(msg)) => {
+            inst.report(Status::Error, which, &msg);
+            Status::Error as c_int
+        }
+        Err(p) => {
+            inst.core.state = State::Fatal;
+            inst.report(
+                Status::Fatal,
+                which,
+                &format!("internal error: {}", panic_text(&p)),
+            );
+            Status::Fatal as c_int
+        }
+    }
+}
+
+/// A slice from a C array, which may be null only when empty.
+unsafe fn slice<'a, T>(p: *const T, n: size_t, what: &str) -> Result<&'a [T], String> {
+    if n == 0 {
+        Ok(&[])
+    } else if p.is_null() {
+        Err(format!("{what} is a null pointer"))
+    } else {
+        Ok(std::slice::from_raw_parts(p, n))
+    }
+}
+
+unsafe fn slice_mut<'a, T>(p: *mut T, n: size_t, what: &str) -> Result<&'a mut [T], String> {
+    if n == 0 {
+        Ok(&mut [])
+    } else if p.is_null() {
+        Err(format!("{what} is a null pointer"))
+    } else {
+        Ok(std::slice::from_raw_parts_mut(p, n))
+    }
+}
+
+unsafe fn text<'a>(s: Fmi2String) -> Option<&'a str> {
+    if s.is_null() {
+        None
+    } else {
+        CStr::from_ptr(s).to_str().ok()
+    }
+}
+
+#[no_mangle]
+pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
+    c"default".as_ptr()
+}
+
+#[no_mangle]
+pub extern "C" fn fmi2GetVersion() -> *const c_char {
+    c"2.0".as_ptr()
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2Instantiate(
+    instance_name: Fmi2String,
+    fmu_type: c_int,
+    guid: Fmi2String,
+    resource_location: Fmi2String,
+    functions: *const CallbackFunctions,
+    _visible: Fmi2Boolean,
+    logging_on: Fmi2Boolean,
+) -> Fmi2Component {
+    let result = catch_unwind(|| {
+        if functions.is_null() || (*functions).logger.is_none() {
+            return ptr::null_mut();
+        }
+        let name = text(instance_name).unwrap_or("");
+        let logger = Logger::new(*functions, name, logging_on != FMI2_FALSE);
+        let refuse = |why: String| {
+            logger.status(Status::Error, &format!("fmi2Instantiate: {why}"));
+            ptr::null_mut()
+        };
+        if name.is_empty() {
+            return refuse("instanceName must be a non-empty string".into());
+        }
+        if fmu_type != FMI2_COSIMULATION {
+            return refuse("this FMU supports Co-Simulation only, not Model Exchange".into());
+        }
+        match text(guid) {
+            Some(g) if g == GUID => {}
+            other => {
+                return refuse(format!(
+                    "GUID {:?} does not match this FMU's {GUID}: the model description and binary differ",
+                    other.unwrap_or("(null)")
+                ))
+            }
+        }
+        let resources = text(resource_location).and_then(resource_path);
+        if resources.is_none() {
+            // The model reads no resource files, so an unusable location is only worth a note.
+            logger.status(
+                Status::Warning,
+                &format!(
+                    "fmi2Instantiate: resource location {:?} is not a file URI; not needed",
+                    text(resource_location)
+                ),
+            );
+        }
+        Box::into_raw(Box::new(Instance::new(logger, resources))) as Fmi2Component
+    });
+    result.unwrap_or(ptr::null_mut())
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2FreeInstance(c: Fmi2Component) {
+    if !c.is_null() {
+        drop(Box::from_raw(c as *mut Instance));
+    }
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetDebugLogging(
+    c: Fmi2Component,
+    logging_on: Fmi2Boolean,
+    n: size_t,
+    categories: *const Fmi2String,
+) -> c_int {
+    call(c, Call::SetDebugLogging, |inst| {
+        let on = logging_on != FMI2_FALSE;
+        let names = slice(categories, n, "categories")?;
+        let mut wanted = Vec::with_capacity(n);
+        for &p in names {
+            let name = text(p).ok_or("a category name is null or not UTF-8")?;
+            if !super::variables::LOG_CATEGORIES.contains(&name) {
+                return Err(format!("unknown log category {name:?}"));
+            }
+            wanted.push(name);
+        }
+        if wanted.is_empty() {
+            inst.logger.set_all(on);
+        }
+        for name in wanted {
+            inst.logger.set_category(name, on);
+        }
+        Ok(Status::Ok)
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetupExperiment(
+    c: Fmi2Component,
+    _tolerance_defined: Fmi2Boolean,
+    _tolerance: Fmi2Real,
+    start_time: Fmi2Real,
+    stop_time_defined: Fmi2Boolean,
+    stop_time: Fmi2Real,
+) -> c_int {
+    call(c, Call::SetupExperiment, |inst| {
+        let stop = (stop_time_defined != FMI2_FALSE).then_some(stop_time);
+        inst.setup_experiment(start_time, stop)
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2EnterInitializationMode(c: Fmi2Component) -> c_int {
+    call(c, Call::EnterInitializationMode, |inst| {
+        inst.enter_initialization_mode()
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2ExitInitializationMode(c: Fmi2Component) -> c_int {
+    call(c, Call::ExitInitializationMode, |inst| {
+        inst.exit_initialization_mode()
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2Terminate(c: Fmi2Component) -> c_int {
+    call(c, Call::Terminate, |inst| inst.terminate())
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2Reset(c: Fmi2Component) -> c_int {
+    call(c, Call::Reset, |inst| inst.reset())
+}
+
+/// Reads `n` values of type `ty` through an f64 buffer, converting each with `put`.
+unsafe fn get_values<T>(
+    c: Fmi2Component,
+    which: Call,
+    ty: VarType,
+    vr: *const Fmi2ValueReference,
+    n: size_t,
+    value: *mut T,
+    put: impl Fn(f64) -> T,
+) -> c_int {
+    call(c, which, |inst| {
+        let vrs = slice(vr, n, "vr[]")?;
+        let out = slice_mut(value, n, "value[]")?;
+        for (o, &r) in out.iter_mut().zip(vrs) {
+            let mut x = [0.0];
+            inst.get(ty, &[r], &mut x)?;
+            *o = put(x[0]);
+        }
+        Ok(Status::Ok)
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetReal(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    n: size_t,
+    value: *mut Fmi2Real,
+) -> c_int {
+    call(c, Call::GetReal, |inst| {
+        let vrs = slice(vr, n, "vr[]")?;
+        let out = slice_mut(value, n, "value[]")?;
+        inst.get(VarType::Real, vrs, out)
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetInteger(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    n: size_t,
+    value: *mut Fmi2Integer,
+) -> c_int {
+    get_values(c, Call::GetInteger, VarType::Integer, vr, n, value, |x| {
+        x as Fmi2Integer
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetBoolean(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    n: size_t,
+    value: *mut Fmi2Boolean,
+) -> c_int {
+    get_values(c, Call::GetBoolean, VarType::Boolean, vr, n, value, |x| {
+        (x != 0.0) as Fmi2Boolean
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetString(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    n: size_t,
+    value: *mut Fmi2String,
+) -> c_int {
+    call(c, Call::GetString, |inst| {
+        let vrs = slice(vr, n, "vr[]")?;
+        slice_mut(value, n, "value[]")?;
+        // The interface declares no String variable, so any reference is of the wrong type.
+        match vrs.first() {
+            Some(&r) => inst.get(VarType::String, &[r], &mut [0.0]),
+            None => Ok(Status::Ok),
+        }
+    })
+}
+
+/// Writes `n` values of type `ty`, converted to f64 by `take`; all or none.
+unsafe fn set_values<T: Copy>(
+    c: Fmi2Component,
+    which: Call,
+    ty: VarType,
+    vr: *const Fmi2ValueReference,
+    n: size_t,
+    value: *const T,
+    take: impl Fn(T) -> f64,
+) -> c_int {
+    call(c, which, |inst| {
+        let vrs = slice(vr, n, "vr[]")?;
+        let values: Vec<f64> = slice(value, n, "value[]")?
+            .iter()
+            .map(|&v| take(v))
+            .collect();
+        inst.set(ty, vrs, &values)
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetReal(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    n: size_t,
+    value: *const Fmi2Real,
+) -> c_int {
+    call(c, Call::SetReal, |inst| {
+        let vrs = slice(vr, n, "vr[]")?;
+        let values = slice(value, n, "value[]")?;
+        inst.set(VarType::Real, vrs, values)
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetInteger(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    n: size_t,
+    value: *const Fmi2Integer,
+) -> c_int {
+    set_values(c, Call::SetInteger, VarType::Integer, vr, n, value, |v| {
+        v as f64
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetBoolean(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    n: size_t,
+    value: *const Fmi2Boolean,
+) -> c_int {
+    set_values(c, Call::SetBoolean, VarType::Boolean, vr, n, value, |v| {
+        (v != FMI2_FALSE) as i32 as f64
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetString(
+    c: Fmi2Component,
+    vr: *const Fmi2ValueReference,
+    n: size_t,
+    value: *const Fmi2String,
+) -> c_int {
+    call(c, Call::SetString, |inst| {
+        let vrs = slice(vr, n, "vr[]")?;
+        slice(value, n, "value[]")?;
+        match vrs.first() {
+            Some(&r) => inst.set(VarType::String, &[r], &[0.0]),
+            None => Ok(Status::Ok),
+        }
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> c_int {
+    call(c, Call::GetFmuState, |inst| {
+        if state.is_null() {
+            return Err("FMUstate is a null pointer".into());
+        }
+        let snapshot = inst.core.clone();
+        if (*state).is_null() {
+            *state = Box::into_raw(Box::new(snapshot)) as Fmi2FmuState;
+        } else {
+            // The importer hands back a state of ours to be overwritten.
+            *((*state) as *mut Core) = snapshot;
+        }
+        Ok(Status::Ok)
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetFMUstate(c: Fmi2Component, state: Fmi2FmuState) -> c_int {
+    call(c, Call::SetFmuState, |inst| {
+        if state.is_null() {
+            return Err("FMUstate is a null pointer".into());
+        }
+        inst.core = (*(state as *const Core)).clone();
+        Ok(Status::Ok)
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2FreeFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> c_int {
+    call(c, Call::FreeFmuState, |_| {
+        if state.is_null() {
+            return Err("FMUstate is a null pointer".into());
+        }
+        if !(*state).is_null() {
+            drop(Box::from_raw((*state) as *mut Core));
+            *state = ptr::null_mut();
+        }
+        Ok(Status::Ok)
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
+    c: Fmi2Component,
+    state: Fmi2FmuState,
+    size: *mut size_t,
+) -> c_int {
+    call(c, Call::SerializedFmuStateSize, |_| {
+        if state.is_null() || size.is_null() {
+            return Err("FMUstate or size is a null pointer".into());
+        }
+        *size = (*(state as *const Core)).serialize()?.len();
+        Ok(Status::Ok)
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SerializeFMUstate(
+    c: Fmi2Component,
+    state: Fmi2FmuState,
+    bytes: *mut Fmi2Byte,
+    size: size_t,
+) -> c_int {
+    call(c, Call::SerializeFmuState, |_| {
+        if state.is_null() {
+            return Err("FMUstate is a null pointer".into());
+        }
+        let blob = (*(state as *const Core)).serialize()?;
+        if size != blob.len() {
+            return Err(format!(
+                "buffer of {size} bytes for a state of {} bytes",
+                blob.len()
+            ));
+        }
+        let out = slice_mut(bytes as *mut u8, size, "serializedState")?;
+        out.copy_from_slice(&blob);
+        Ok(Status::Ok)
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
+    c: Fmi2Component,
+    bytes: *const Fmi2Byte,
+    size: size_t,
+    state: *mut Fmi2FmuState,
+) -> c_int {
+    call(c, Call::DeserializeFmuState, |_| {
+        if state.is_null() {
+            return Err("FMUstate is a null pointer".into());
+        }
+        let core = Core::deserialize(slice(bytes as *const u8, size, "serializedState")?)?;
+        if (*state).is_null() {
+            *state = Box::into_raw(Box::new(core)) as Fmi2FmuState;
+        } else {
+            *((*state) as *mut Core) = core;
+        }
+        Ok(Status::Ok)
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
+    c: Fmi2Component,
+    _unknown: *const Fmi2ValueReference,
+    _n_unknown: size_t,
+    _known: *const Fmi2ValueReference,
+    _n_known: size_t,
+    _dv_known: *const Fmi2Real,
+    _dv_unknown: *mut Fmi2Real,
+) -> c_int {
+    call(c, Call::GetDirectionalDerivative, |_| {
+        Err("providesDirectionalDerivative is false: no directional derivatives".into())
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
+    c: Fmi2Component,
+    _vr: *const Fmi2ValueReference,
+    _n: size_t,
+    _order: *const Fmi2Integer,
+    _value: *const Fmi2Real,
+) -> c_int {
+    call(c, Call::SetRealInputDerivatives, |_| {
+        Err("canInterpolateInputs is false: inputs are held over each step".into())
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
+    c: Fmi2Component,
+    _vr: *const Fmi2ValueReference,
+    _n: size_t,
+    _order: *const Fmi2Integer,
+    _value: *mut Fmi2Real,
+) -> c_int {
+    call(c, Call::GetRealOutputDerivatives, |_| {
+        Err("maxOutputDerivativeOrder is 0: no output derivatives".into())
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2DoStep(
+    c: Fmi2Component,
+    current_communication_point: Fmi2Real,
+    communication_step_size: Fmi2Real,
+    _no_set_fmu_state_prior: Fmi2Boolean,
+) -> c_int {
+    call(c, Call::DoStep, |inst| {
+        inst.do_step(current_communication_point, communication_step_size)
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2CancelStep(c: Fmi2Component) -> c_int {
+    // Steps are synchronous (canRunAsynchronuously is false), so no state allows this call.
+    call(c, Call::CancelStep, |_| Ok(Status::Ok))
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetStatus(
+    c: Fmi2Component,
+    _kind: c_int,
+    _value: *mut c_int,
+) -> c_int {
+    call(c, Call::GetStatus, |_| {
+        Err("canRunAsynchronuously is false: there is no pending step status".into())
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetRealStatus(
+    c: Fmi2Component,
+    kind: c_int,
+    value: *mut Fmi2Real,
+) -> c_int {
+    call(c, Call::GetRealStatus, |inst| {
+        if kind != FMI2_LAST_SUCCESSFUL_TIME {
+            return Err(format!("status kind {kind} has no Real value"));
+        }
+        if value.is_null() {
+            return Err("value is a null pointer".into());
+        }
+        *value = inst.time().unwrap_or(inst.core.start_time);
+        Ok(Status::Ok)
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetIntegerStatus(
+    c: Fmi2Component,
+    kind: c_int,
+    _value: *mut Fmi2Integer,
+) -> c_int {
+    call(c, Call::GetIntegerStatus, |_| {
+        Err(format!(
+            "status kind {kind} has no Integer value in FMI 2.0"
+        ))
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetBooleanStatus(
+    c: Fmi2Component,
+    kind: c_int,
+    value: *mut Fmi2Boolean,
+) -> c_int {
+    call(c, Call::GetBooleanStatus, |_| {
+        if kind != FMI2_TERMINATED {
+            return Err(format!("status kind {kind} has no Boolean value"));
+        }
+        if value.is_null() {
+            return Err("value is a null pointer".into());
+        }
+        // The model never asks to end the simulation.
+        *value = FMI2_FALSE;
+        Ok(Status::Ok)
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetStringStatus(
+    c: Fmi2Component,
+    kind: c_int,
+    _value: *mut Fmi2String,
+) -> c_int {
+    call(c, Call::GetStringStatus, |_| {
+        let why = if kind == FMI2_PENDING_STATUS {
+            "canRunAsynchronuously is false: there is no pending status"
+        } else {
+            "this status kind has no String value"
+        };
+        Err(why.to_string())
+    })
+}

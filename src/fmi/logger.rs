@@ -1,0 +1,97 @@
+//! Messages to the importer's logger callback, filtered by the enabled log categories.
+
+use super::types::{CallbackFunctions, Status};
+use super::variables::LOG_CATEGORIES;
+use std::ffi::CString;
+
+pub const CATEGORY_WARNING: &str = "logStatusWarning";
+pub const CATEGORY_ERROR: &str = "logStatusError";
+pub const CATEGORY_FATAL: &str = "logStatusFatal";
+pub const CATEGORY_CALLS: &str = "logCalls";
+
+pub struct Logger {
+    callbacks: CallbackFunctions,
+    instance_name: CString,
+    /// One flag per entry of LOG_CATEGORIES.
+    enabled: [bool; LOG_CATEGORIES.len()],
+}
+
+fn c_string(s: &str) -> CString {
+    CString::new(s.replace('\0', " ")).expect("NULs were replaced")
+}
+
+impl Logger {
+    /// Status categories are on from the start; the debug category `logCalls` follows
+    /// `logging_on`.
+    pub fn new(callbacks: CallbackFunctions, instance_name: &str, logging_on: bool) -> Self {
+        let mut logger = Logger {
+            callbacks,
+            instance_name: c_string(instance_name),
+            enabled: [true; LOG_CATEGORIES.len()],
+        };
+        logger.set_category(CATEGORY_CALLS, logging_on);
+        logger
+    }
+
+    pub fn instance_name(&self) -> &str {
+        self.instance_name.to_str().unwrap_or("?")
+    }
+
+    fn category_index(name: &str) -> Option<usize> {
+        LOG_CATEGORIES.iter().position(|c| *c == name)
+    }
+
+    /// Turns one category on or off; false if the category is unknown.
+    pub fn set_category(&mut self, name: &str, on: bool) -> bool {
+        match Self::category_index(name) {
+            Some(i) => {
+                self.enabled[i] = on;
+                true
+            }
+            None => false,
+        }
+    }
+
+    pub fn set_all(&mut self, on: bool) {
+        self.enabled = [on; LOG_CATEGORIES.len()];
+    }
+
+    pub fn is_enabled(&self, category: &str) -> bool {
+        Self::category_index(category).is_some_and(|i| self.enabled[i])
+    }
+
+    /// Sends `message` under `category` if that category is enabled.
+    pub fn log(&self, status: Status, category: &str, message: &str) {
+        if !self.is_enabled(category) {
+            return;
+        }
+        let Some(logger) = self.callbacks.logger else {
+            return;
+        };
+        let category = c_string(category);
+        let text = c_string(&format!("[{}] {}", self.instance_name(), message));
+        // SAFETY: the importer handed us this callback for the lifetime of the instance; all
+        // strings are NUL-terminated and outlive the call, and the format consumes one string.
+        unsafe {
+            logger(
+                self.callbacks.component_environment,
+                self.instance_name.as_ptr(),
+                status as i32,
+                category.as_ptr(),
+                c"%s".as_ptr(),
+                text.as_ptr(),
+            );
+        }
+    }
+
+    /// Logs under the category that belongs to `status`.
+    pub fn status(&self, status: Status, message: &str) {
+        let category = match status {
+            Status::Warning | Status::Discard => CATEGORY_WARNING,
+            Status::Error => CATEGORY_ERROR,
+            Status::Fatal => CATEGORY_FATAL,
+            _ => CATEGORY_CALLS,
+        };
+        self.log(status, category, message);
+    }
+}

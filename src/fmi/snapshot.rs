@@ -1,0 +1,127 @@
+//! What an FMU state holds, and its serialized form: a versioned binary blob
+//! `MAGIC (8) | format version (u32 LE) | GUID length (u32 LE) | GUID | payload length (u64 LE) |
+//! payload (postcard of the Core)`. Anything else is refused.
+
+use super::state::State;
+use super::values::Values;
+use super::variables::GUID;
+use crate::model::Simulation;
+use serde::{Deserialize, Serialize};
+
+const MAGIC: &[u8; 8] = b"DROCTFMU";
+const FORMAT_VERSION: u32 = 1;
+/// No honest payload comes near this; a larger length field is corrupt.
+const MAX_PAYLOAD: u64 = 1 << 30;
+
+/// Everything of an instance that fmi2GetFMUstate saves: the FMI state, the values of all
+/// variables and the physics.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Core {
+    pub state: State,
+    pub values: Values,
+    pub start_time: f64,
+    pub stop_time: Option<f64>,
+    /// Present from fmi2ExitInitializationMode on.
+    pub simulation: Option<Simulation>,
+}
+
+impl Core {
+    pub fn new() -> Self {
+        Core {
+            state: State::Instantiated,
+            values: Values::start(),
+            start_time: 0.0,
+            stop_time: None,
+            simulation: None,
+        }
+    }
+
+    pub fn serialize(&self) -> Result<Vec<u8>, String> {
+        let payload = postcard::to_stdvec(self)
+            .map_err(|e| format!("cannot serialize the FMU state: {e}"))?;
+        let mut blob = Vec::with_capacity(8 + 4 + 4 + GUID.len() + 8 + payload.len());
+        blob.extend_from_slice(MAGIC);
+        blob.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
+        blob.extend_from_slice(&(GUID.len() as u32).to_le_bytes());
+        blob.extend_from_slice(GUID.as_bytes());
+        blob.extend_from_slice(&(payload.len() as u64).to_le_bytes());
+        blob.extend_from_slice(&payload);
+        Ok(blob)
+    }
+
+    pub fn deserialize(blob: &[u8]) -> Result<Core, String> {
+        let mut r = Reader(blob);
+        if r.take(8)? != MAGIC {
+            return Err("not an FMU state of DualRotorOCT (wrong magic)".into());
+        }
+        let version = u32::from_le_bytes(r.take(4)?.try_into().unwrap());
+        if version != FORMAT_VERSION {
+            return Err(format!(
+                "FMU state format version {version}, this FMU reads {FORMAT_VERSION}"
+            ));
+        }
+        let guid_len = u32::from_le_bytes(r.take(4)?.try_into().unwrap()) as usize;
+        if guid_len > 256 {
+            return Err(format!("GUID length {guid_len} is absurd"));
+        }
+        let guid = r.take(guid_len)?;
+        if guid != GUID.as_bytes() {
+            return Err(format!(
+                "FMU state of another model interface (GUID {}), this FMU is {GUID}",
+                String::from_utf8_lossy(guid)
+            ));
+        }
+        let len = u64::from_le_bytes(r.take(8)?.try_into().unwrap());
+        if len > MAX_PAYLOAD {
+            return Err(format!("payload length {len} is absurd"));
+        }
+        let payload = r.take(len as usize)?;
+        if !r.0.is_empty() {
+            return Err(format!("{} trailing bytes after the FMU state", r.0.len()));
+        }
+        postcard::from_bytes(payload).map_err(|e| format!("corrupt FMU state payload: {e}"))
+    }
+}
+
+struct Reader<'a>(&'a [u8]);
+
+impl<'a> Reader<'a> {
+    fn take(&mut self, n: usize) -> Result<&'a [u8], String> {
+        if self.0.len() < n {
+            return Err("FMU state is truncated".into());
+        }
+        let (head, tail) = self.0.split_at(n);
+        self.0 = tail;
+        Ok(head)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn round_trip_and_every_corruption_refused() {
+        let core = Core::new();
+        let blob = core.serialize().unwrap();
+        assert_eq!(Core::deserialize(&blob).unwrap(), core);
+        assert!(Core::deserialize(&blob[..blob.len() - 1]).is_err());
+        let mut longer = blob.clone();
+        longer.push(0);
+        assert!(Core::deserialize(&longer).is_err());
+        let mut magic = blob.clone();
+        magic[0] ^= 1;
+        assert!(Core::deserialize(&magic).is_err());
+        let mut version = blob.clone();
+        version[8] = 99;
+        assert!(Core::deserialize(&version).is_err());
+        let mut guid = blob.clone();
+        guid[17] ^= 1;
+        assert!(Core::deserialize(&guid).is_err());
+        let mut absurd = blob.clone();
+        let at = 16 + GUID.len();
+        absurd[at..at + 8].copy_from_slice(&u64::MAX.to_le_bytes());
+        assert!(Core::deserialize(&absurd).is_err());
+        assert!(Core::deserialize(&[]).is_err());
+    }
+}

@@ -1,0 +1,81 @@
+//! The current value of every variable, one slot per row of the variable table, and the
+//! mapping between those slots and the physics' parameters, inputs and outputs.
+
+use super::variables::{slot, vr, Start, VARIABLES};
+use crate::model::{Inputs, Outputs, Parameters};
+use serde::{Deserialize, Serialize};
+
+/// Reals as they are; Integers and Booleans stored exactly as f64 (every i32 and 0/1 is exact).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Values(Vec<f64>);
+
+impl Values {
+    /// The start values of the table (NaN until an output is first calculated).
+    pub fn start() -> Self {
+        Values(
+            VARIABLES
+                .iter()
+                .map(|v| match v.start {
+                    Start::Real(x) => x,
+                    Start::Integer(i) => i as f64,
+                    Start::Boolean(b) => b as i32 as f64,
+                    Start::None | Start::String(_) => f64::NAN,
+                })
+                .collect(),
+        )
+    }
+
+    #[inline]
+    pub fn get(&self, slot: usize) -> f64 {
+        self.0[slot]
+    }
+
+    #[inline]
+    pub fn set(&mut self, slot: usize, value: f64) {
+        self.0[slot] = value;
+    }
+
+    pub fn parameters(&self) -> Parameters {
+        Parameters {
+            initial_depth: self.get(INITIAL_DEPTH),
+            solver_step: self.get(SOLVER_STEP),
+        }
+    }
+
+    pub fn inputs(&self) -> Inputs {
+        Inputs {
+            flow_speed: self.get(FLOW_SPEED),
+            fill_fore: self.get(FILL_FORE),
+            fill_aft: self.get(FILL_AFT),
+        }
+    }
+
+    pub fn store_outputs(&mut self, o: &Outputs) {
+        self.set(DEPTH, o.depth);
+        self.set(X, o.x);
+        self.set(Y, o.y);
+        self.set(ROLL, o.roll);
+        self.set(PITCH, o.pitch);
+        self.set(YAW, o.yaw);
+        self.set(VELOCITY_X, o.velocity_x);
+        self.set(VELOCITY_Y, o.velocity_y);
+        self.set(DEPTH_RATE, o.depth_rate);
+        self.set(NET_BUOYANCY, o.net_buoyancy);
+    }
+}
+
+const FLOW_SPEED: usize = slot(vr::FLOW_SPEED);
+const FILL_FORE: usize = slot(vr::FILL_FORE);
+const FILL_AFT: usize = slot(vr::FILL_AFT);
+const INITIAL_DEPTH: usize = slot(vr::INITIAL_DEPTH);
+const SOLVER_STEP: usize = slot(vr::SOLVER_STEP);
+const DEPTH: usize = slot(vr::DEPTH);
+const X: usize = slot(vr::X);
+const Y: usize = slot(vr::Y);
+const ROLL: usize = slot(vr::ROLL);
+const PITCH: usize = slot(vr::PITCH);
+const YAW: usize = slot(vr::YAW);
+const VELOCITY_X: usize = slot(vr::VELOCITY_X);
+const VELOCITY_Y: usize = slot(vr::VELOCITY_Y);
+const DEPTH_RATE: usize = slot(vr::DEPTH_RATE);
+const NET_BUOYANCY: usize = slot(vr::NET_BUOYANCY);
