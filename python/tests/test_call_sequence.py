@@ -4,6 +4,7 @@ logged for the calling instance, and leave the instance's values untouched."""
 import math
 
 import pytest
+from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import fmi2Error
 
 from conftest import LOG, advance, expect_error, initialize
@@ -86,7 +87,7 @@ def test_logger_receives_instance_name_for_every_error(new_slave, vr):
     b = started(new_slave, vr, "second")
     before = len(LOG)
     for slave in (b, a):
-        with pytest.raises(Exception):
+        with pytest.raises(FMICallException):
             slave.getReal([UNKNOWN_VR])
     errors = [r.instance for r in LOG[before:] if r.status == fmi2Error]
     assert "first" in errors and "second" in errors, LOG[before:]

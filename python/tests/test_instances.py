@@ -1,5 +1,6 @@
 """Instance life cycle: independent instances in one process, refused instantiations, reset."""
 
+import pathlib
 from ctypes import byref
 
 import pytest
@@ -44,7 +45,7 @@ def test_model_exchange_refused(new_slave, unzipdir):
         b"as_me",
         fmi2ModelExchange,
         slave.guid.encode(),
-        (unzipdir / "resources").as_uri().encode(),
+        pathlib.Path(unzipdir, "resources").as_uri().encode(),
         byref(slave.callbacks),
         fmi2False,
         fmi2True,

@@ -102,9 +102,13 @@ mod tests {
 
     #[test]
     fn round_trip_and_every_corruption_refused() {
-        let core = Core::new();
+        let mut core = Core::new();
+        let mut sim = Simulation::new(core.values.parameters(), core.values.inputs(), 0.0).unwrap();
+        sim.advance(10.0).unwrap();
+        core.simulation = Some(sim);
         let blob = core.serialize().unwrap();
-        assert_eq!(Core::deserialize(&blob).unwrap(), core);
+        // Bytes, not values: unset outputs are NaN, which never compares equal.
+        assert_eq!(Core::deserialize(&blob).unwrap().serialize().unwrap(), blob);
         assert!(Core::deserialize(&blob[..blob.len() - 1]).is_err());
         let mut longer = blob.clone();
         longer.push(0);

@@ -9,7 +9,11 @@ pub fn run() -> Result {
     let fmu = crate::fmu::run()?;
     eprintln!("xtask: FMU at {}", fmu.display());
     // Run both suites even if the first fails, so one run reports everything.
-    let rust = exec(cargo().args(["test", "--workspace"]));
+    let rust = exec(
+        cargo()
+            .env("DUAL_ROTOR_OCT_FMU", &fmu)
+            .args(["test", "--workspace"]),
+    );
     let python = exec(
         Command::new(setup::venv_python())
             .current_dir(root())
