@@ -62,8 +62,8 @@ struct Variable {
     description: String,
     #[serde(default)]
     depends: Vec<String>,
-    #[serde(default)]
-    initial_depends: Vec<String>,
+    /// None: the initial value may depend on every known (the attribute is left out).
+    initial_depends: Option<Vec<String>>,
 }
 
 fn main() {
@@ -107,7 +107,7 @@ fn check(t: &Table) {
                 v.name
             );
         }
-        for d in v.depends.iter().chain(&v.initial_depends) {
+        for d in v.depends.iter().chain(v.initial_depends.iter().flatten()) {
             assert!(
                 t.variable.iter().any(|w| &w.name == d),
                 "{}: unknown dependency {d}",
@@ -286,13 +286,12 @@ fn xml(t: &Table, guid: &str) -> String {
     for (i, v) in t.variable.iter().enumerate() {
         let calculated = matches!(v.initial.as_deref(), Some("calculated") | Some("approx"));
         if v.causality == "output" && calculated {
-            writeln!(
-                s,
-                r#"      <Unknown index="{}" dependencies="{}"/>"#,
-                i + 1,
-                deps(&v.initial_depends)
-            )
-            .unwrap();
+            let attr = v
+                .initial_depends
+                .as_ref()
+                .map(|d| format!(r#" dependencies="{}""#, deps(d)))
+                .unwrap_or_default();
+            writeln!(s, r#"      <Unknown index="{}"{attr}/>"#, i + 1).unwrap();
         }
     }
     s.push_str("    </InitialUnknowns>\n  </ModelStructure>\n</fmiModelDescription>\n");

@@ -4,6 +4,7 @@
 //! Data flows one way: state → flow field → component forces → sum → derivatives. The physics
 //! (`physics`, `model`) knows nothing of FMI; `fmi` is the one thin layer over it.
 
+pub mod equilibrium;
 pub mod fmi;
 pub mod model;
 pub mod physics;

@@ -3,6 +3,7 @@
 //! Data flows one way per derivative evaluation: state → flow field → component forces →
 //! sum → derivatives. Nothing here allocates after [`Simulation::new`].
 
+use crate::physics::cable::{Cable, CableProperties};
 use crate::physics::constants::GRAVITY;
 use crate::physics::flow::Flow;
 use crate::physics::frames;
@@ -22,7 +23,21 @@ pub struct Parameters {
     pub initial_depth: f64,
     /// Longest internal integration step [s].
     pub solver_step: f64,
+    /// Number of cable segments.
+    pub cable_segments: usize,
+    /// Unstretched cable length [m].
+    pub cable_length: f64,
+    /// Depth of the seabed and the anchor [m].
+    pub seabed_depth: f64,
+    /// Start from the static equilibrium of the moored system rather than at `initial_depth`.
+    pub start_at_equilibrium: bool,
 }
+
+/// The cable attachment point on the body, body frame [m] (seed Table 1: CAP = [2.72, 0, 2]).
+pub const CABLE_ATTACHMENT: Vector3<f64> = Vector3::new(2.72, 0.0, 2.0);
+
+/// Allowed range of `cable_segments`.
+pub const CABLE_SEGMENTS: std::ops::RangeInclusive<usize> = 4..=200;
 
 /// Held constant over each communication step.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -44,12 +59,22 @@ pub struct Outputs {
     pub velocity_y: f64,
     pub depth_rate: f64,
     pub net_buoyancy: f64,
+    /// Magnitude of the cable's force on the body [N].
+    pub cable_tension_top: f64,
+    /// Tension of the cable's anchor segment [N].
+    pub cable_tension_anchor: f64,
+    /// Elevation of the cable's top segment above the horizontal, rising towards the body [rad].
+    pub cable_angle_top: f64,
+    /// Horizontal distance of the body origin from the anchor [m].
+    pub anchor_distance: f64,
 }
 
 /// Switches for tests that isolate one effect; the FMU always runs with everything on.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Options {
     pub hull_drag: bool,
+    /// The cable acts on the body and moves; off, the body is free.
+    pub mooring: bool,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -62,48 +87,53 @@ pub struct Simulation {
     dry: DryBody,
     tank: BallastTank,
     hull: Hull,
+    cable: Cable,
     flow: Flow,
     mass: MassProperties,
 }
 
 impl Simulation {
-    /// A turbine at rest at `initial_depth`, level and facing the current, at time `start`.
+    /// A moored turbine at time `start`: in static equilibrium for the start inputs, or at rest
+    /// at `initial_depth`, level and facing the current, with the cable in its static shape.
     pub fn new(parameters: Parameters, inputs: Inputs, start: f64) -> Result<Self, String> {
-        if !(parameters.solver_step.is_finite() && parameters.solver_step > 0.0) {
-            return Err(format!(
-                "solver_step must be positive and finite, got {}",
-                parameters.solver_step
-            ));
-        }
-        if !parameters.initial_depth.is_finite() {
-            return Err(format!(
-                "initial_depth must be finite, got {}",
-                parameters.initial_depth
-            ));
-        }
+        validate(&parameters)?;
         let dry = DryBody::baseline();
         let tank = BallastTank::baseline();
         let mass = MassProperties::new(&dry, &tank, inputs.fill_fore, inputs.fill_aft);
+        let anchor = Vector3::new(0.0, 0.0, parameters.seabed_depth);
         let body = BodyState {
             position: Vector3::new(0.0, 0.0, parameters.initial_depth),
             attitude: frames::attitude(0.0, 0.0, 0.0),
             velocity: Vector3::zeros(),
             rate: Vector3::zeros(),
         };
-        Ok(Simulation {
+        let top = body.position + body.attitude * CABLE_ATTACHMENT;
+        let nodes = straight_line(&anchor, &top, parameters.cable_segments);
+        let cable = Cable::new(
+            CableProperties::baseline(parameters.cable_length),
+            &nodes,
+            parameters.seabed_depth,
+        );
+        let mut sim = Simulation {
             flow: Flow {
                 speed: inputs.flow_speed,
             },
             parameters,
             inputs,
-            options: Options { hull_drag: true },
+            options: Options {
+                hull_drag: true,
+                mooring: true,
+            },
             time: start,
             state: body.to_vector(),
             dry,
             tank,
             hull: Hull::baseline(),
+            cable,
             mass,
-        })
+        };
+        crate::equilibrium::settle(&mut sim)?;
+        Ok(sim)
     }
 
     pub fn time(&self) -> f64 {
@@ -130,6 +160,29 @@ impl Simulation {
         self.state = body.to_vector();
     }
 
+    pub fn parameters(&self) -> &Parameters {
+        &self.parameters
+    }
+
+    pub fn cable(&self) -> &Cable {
+        &self.cable
+    }
+
+    pub fn cable_mut(&mut self) -> &mut Cable {
+        &mut self.cable
+    }
+
+    pub fn flow(&self) -> &Flow {
+        &self.flow
+    }
+
+    /// Earth-frame position and velocity of the cable attachment point.
+    pub fn attachment(body: &BodyState) -> (Vector3<f64>, Vector3<f64>) {
+        let p = body.position + body.attitude * CABLE_ATTACHMENT;
+        let v = body.attitude * (body.velocity + body.rate.cross(&CABLE_ATTACHMENT));
+        (p, v)
+    }
+
     pub fn set_options(&mut self, options: Options) {
         self.options = options;
     }
@@ -144,33 +197,46 @@ impl Simulation {
         self.inputs = inputs;
     }
 
-    /// Integrates over `h` in equal RK4 sub-steps no longer than `solver_step`, ending exactly
-    /// at t + h. On a non-finite state the simulation is left as it was and an error returned.
+    /// Integrates over `h` in equal sub-steps no longer than `solver_step`, ending exactly at
+    /// t + h. Each sub-step advances the body by RK4 with the cable's free nodes held, then the
+    /// cable (sub-cycled) with its top moving along the attachment point: a first-order
+    /// partitioned coupling, as an OpenFAST glue code couples MoorDyn. A non-finite state is an
+    /// error after which the simulation cannot go on.
     pub fn advance(&mut self, h: f64) -> Result<(), String> {
         let n = (h / self.parameters.solver_step * (1.0 - 1e-12))
             .ceil()
             .max(1.0);
         let dt = h / n;
-        let mut x = self.state;
         for i in 0..n as usize {
             let t = self.time + i as f64 * dt;
-            x = rk4(|t, x| self.derivative(t, x), t, &x, dt);
+            let top_start = Self::attachment(&BodyState::from_vector(&self.state)).0;
+            let mut x = rk4(|t, x| self.derivative(t, x), t, &self.state, dt);
             normalise_quaternion(&mut x);
+            self.state = x;
+            if self.options.mooring {
+                let top_end = Self::attachment(&BodyState::from_vector(&x)).0;
+                self.cable.advance(dt, &top_start, &top_end, &self.flow, t);
+            }
         }
-        if x.iter().any(|v| !v.is_finite()) {
+        let finite = self.state.iter().all(|v| v.is_finite())
+            && self
+                .cable
+                .nodes()
+                .iter()
+                .all(|p| p.iter().all(|v| v.is_finite()));
+        if !finite {
             return Err(format!(
                 "the state became non-finite between t = {} s and t = {} s",
                 self.time,
                 self.time + h
             ));
         }
-        self.state = x;
         self.time += h;
         Ok(())
     }
 
     /// Sum of all loads on the body, body frame, about the origin.
-    fn loads(&self, t: f64, s: &BodyState) -> Wrench {
+    pub fn loads(&self, t: f64, s: &BodyState) -> Wrench {
         let rot = frames::body_to_earth(&s.attitude);
         let gravity_earth = Vector3::new(0.0, 0.0, self.mass.mass * GRAVITY);
         let mut total = Wrench::at(&self.mass.cg, rot.inverse_transform_vector(&gravity_earth));
@@ -179,6 +245,11 @@ impl Simulation {
             total += self
                 .hull
                 .drag(&s.position, &rot, &s.velocity, &s.rate, &self.flow, t);
+        }
+        if self.options.mooring {
+            let (top, top_vel) = Self::attachment(s);
+            let cable = self.cable.top_force(&top, &top_vel, &self.flow, t);
+            total += Wrench::at(&CABLE_ATTACHMENT, rot.inverse_transform_vector(&cable));
         }
         total
     }
@@ -218,6 +289,7 @@ impl Simulation {
 
     pub fn outputs(&self) -> Outputs {
         let s = self.body();
+        let (top, top_vel) = Self::attachment(&s);
         let (roll, pitch, yaw) = frames::euler_angles(&s.attitude);
         let v = s.earth_velocity();
         Outputs {
@@ -231,8 +303,60 @@ impl Simulation {
             velocity_y: v.y,
             depth_rate: v.z,
             net_buoyancy: self.net_buoyancy(),
+            cable_tension_top: self
+                .cable
+                .top_force(&top, &top_vel, &self.flow, self.time)
+                .norm(),
+            cable_tension_anchor: self.cable.anchor_tension(),
+            cable_angle_top: self.cable.top_angle(),
+            anchor_distance: (s.position.xy() - self.cable.nodes()[0].xy()).norm(),
         }
     }
+}
+
+fn validate(p: &Parameters) -> Result<(), String> {
+    let finite = [
+        p.solver_step,
+        p.initial_depth,
+        p.cable_length,
+        p.seabed_depth,
+    ];
+    if finite.iter().any(|v| !v.is_finite()) {
+        return Err(format!("parameters must be finite: {p:?}"));
+    }
+    if p.solver_step <= 0.0 {
+        return Err(format!(
+            "solver_step must be positive, got {}",
+            p.solver_step
+        ));
+    }
+    if !CABLE_SEGMENTS.contains(&p.cable_segments) {
+        return Err(format!(
+            "cable_segments must lie in {CABLE_SEGMENTS:?}, got {}",
+            p.cable_segments
+        ));
+    }
+    if p.initial_depth >= p.seabed_depth {
+        return Err(format!(
+            "initial_depth {} m must be above the seabed at {} m",
+            p.initial_depth, p.seabed_depth
+        ));
+    }
+    let reach = p.seabed_depth - p.initial_depth - CABLE_ATTACHMENT.z;
+    if p.cable_length <= reach {
+        return Err(format!(
+            "cable_length {} m is shorter than the {reach} m from the anchor up to the body at initial_depth",
+            p.cable_length
+        ));
+    }
+    Ok(())
+}
+
+/// N + 1 evenly spaced points from `a` to `b`.
+pub fn straight_line(a: &Vector3<f64>, b: &Vector3<f64>, segments: usize) -> Vec<Vector3<f64>> {
+    (0..=segments)
+        .map(|i| a + (b - a) * (i as f64 / segments as f64))
+        .collect()
 }
 
 fn normalise_quaternion(x: &mut BodyVector) {

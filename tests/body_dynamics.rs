@@ -25,17 +25,30 @@ fn neutral_fills() -> (f64, f64) {
     ((water + split) / 40.0, (water - split) / 40.0)
 }
 
+/// The free body: the cable is built (so the start is well defined) and then unhooked.
 fn simulation(fills: (f64, f64), flow: f64, step: f64) -> Simulation {
     let p = Parameters {
         initial_depth: 75.0,
         solver_step: step,
+        cable_segments: 4,
+        cable_length: 607.0,
+        seabed_depth: 325.0,
+        start_at_equilibrium: false,
     };
     let i = Inputs {
         flow_speed: flow,
         fill_fore: fills.0,
         fill_aft: fills.1,
     };
-    Simulation::new(p, i, 0.0).unwrap()
+    let mut sim = Simulation::new(p, i, 0.0).unwrap();
+    sim.set_options(Options {
+        hull_drag: true,
+        mooring: false,
+    });
+    let mut b = sim.body();
+    b.position.x = 0.0;
+    sim.set_body(&b);
+    sim
 }
 
 fn with_attitude(sim: &mut Simulation, roll: f64, pitch: f64, v: Vector3<f64>, w: Vector3<f64>) {
@@ -105,7 +118,10 @@ fn pitch_period(sim: &mut Simulation, cycles: usize) -> f64 {
 fn small_pitch_oscillation_period_matches_the_hand_formula() {
     let fills = neutral_fills();
     let mut sim = simulation(fills, 0.0, 0.02);
-    sim.set_options(Options { hull_drag: false });
+    sim.set_options(Options {
+        hull_drag: false,
+        mooring: false,
+    });
     with_attitude(
         &mut sim,
         0.0,
@@ -133,7 +149,10 @@ fn small_pitch_oscillation_period_matches_the_hand_formula() {
 
 fn perturbed(step: f64) -> Simulation {
     let mut sim = simulation(neutral_fills(), 0.0, step);
-    sim.set_options(Options { hull_drag: false });
+    sim.set_options(Options {
+        hull_drag: false,
+        mooring: false,
+    });
     with_attitude(
         &mut sim,
         3f64.to_radians(),

@@ -39,6 +39,10 @@ impl Values {
         Parameters {
             initial_depth: self.get(INITIAL_DEPTH),
             solver_step: self.get(SOLVER_STEP),
+            cable_segments: self.get(CABLE_SEGMENTS) as usize,
+            cable_length: self.get(CABLE_LENGTH),
+            seabed_depth: self.get(SEABED_DEPTH),
+            start_at_equilibrium: self.get(START_AT_EQUILIBRIUM) != 0.0,
         }
     }
 
@@ -61,6 +65,10 @@ impl Values {
         self.set(VELOCITY_Y, o.velocity_y);
         self.set(DEPTH_RATE, o.depth_rate);
         self.set(NET_BUOYANCY, o.net_buoyancy);
+        self.set(CABLE_TENSION_TOP, o.cable_tension_top);
+        self.set(CABLE_TENSION_ANCHOR, o.cable_tension_anchor);
+        self.set(CABLE_ANGLE_TOP, o.cable_angle_top);
+        self.set(ANCHOR_DISTANCE, o.anchor_distance);
     }
 }
 
@@ -69,6 +77,10 @@ const FILL_FORE: usize = slot(vr::FILL_FORE);
 const FILL_AFT: usize = slot(vr::FILL_AFT);
 const INITIAL_DEPTH: usize = slot(vr::INITIAL_DEPTH);
 const SOLVER_STEP: usize = slot(vr::SOLVER_STEP);
+const CABLE_SEGMENTS: usize = slot(vr::CABLE_SEGMENTS);
+const CABLE_LENGTH: usize = slot(vr::CABLE_LENGTH);
+const SEABED_DEPTH: usize = slot(vr::SEABED_DEPTH);
+const START_AT_EQUILIBRIUM: usize = slot(vr::START_AT_EQUILIBRIUM);
 const DEPTH: usize = slot(vr::DEPTH);
 const X: usize = slot(vr::X);
 const Y: usize = slot(vr::Y);
@@ -79,3 +91,7 @@ const VELOCITY_X: usize = slot(vr::VELOCITY_X);
 const VELOCITY_Y: usize = slot(vr::VELOCITY_Y);
 const DEPTH_RATE: usize = slot(vr::DEPTH_RATE);
 const NET_BUOYANCY: usize = slot(vr::NET_BUOYANCY);
+const CABLE_TENSION_TOP: usize = slot(vr::CABLE_TENSION_TOP);
+const CABLE_TENSION_ANCHOR: usize = slot(vr::CABLE_TENSION_ANCHOR);
+const CABLE_ANGLE_TOP: usize = slot(vr::CABLE_ANGLE_TOP);
+const ANCHOR_DISTANCE: usize = slot(vr::ANCHOR_DISTANCE);

@@ -13,6 +13,8 @@
 //!   down, yaw positive nose to starboard.
 //! Forces and moments are resolved in B, moments about the B origin.
 
+pub mod cable;
+pub mod catenary;
 pub mod constants;
 pub mod flow;
 pub mod frames;

@@ -1,0 +1,149 @@
+//! The static start: the moored system's equilibrium for the start inputs, so that a run with
+//! constant inputs shows no start-up transient.
+//!
+//! Unknowns are the body's downstream position x, depth z and pitch θ (roll, yaw and y stay
+//! zero: the turbine and its loads are symmetric about the x–z plane in a current along x).
+//! For each trial pose the cable settles into its lumped-mass static shape under the current
+//! (dynamic relaxation, warm-started from the last shape), and the residual is the body's net
+//! horizontal and vertical force and pitch moment at rest. Newton's method with a
+//! finite-difference Jacobian and step halving drives it to zero. With
+//! `start_at_equilibrium = false` only x is solved, at `initial_depth` and level attitude.
+
+use crate::model::Simulation;
+use crate::physics::frames;
+use crate::physics::rigid_body::BodyState;
+use nalgebra::{DMatrix, DVector, Vector3};
+
+/// Force and moment residuals accepted as equilibrium [N], [N m]: far below anything that
+/// moves the 240 t body measurably in a minute.
+const FORCE_TOLERANCE: f64 = 5.0;
+const MOMENT_TOLERANCE: f64 = 50.0;
+/// Cable relaxation tolerance, relative to one node's wet weight.
+const CABLE_TOLERANCE: f64 = 1e-7;
+const CABLE_MAX_STEPS: usize = 20_000_000;
+const MAX_ITERATIONS: usize = 60;
+
+/// Places the body and cable of `sim` in static equilibrium (see module docs).
+pub fn settle(sim: &mut Simulation) -> Result<(), String> {
+    let p = sim.parameters().clone();
+    let drop = p.seabed_depth - p.initial_depth;
+    let x0 = 0.9 * (p.cable_length.powi(2) - drop.powi(2)).max(0.0).sqrt();
+    let full = p.start_at_equilibrium;
+    let mut u = if full {
+        DVector::from_vec(vec![x0, p.initial_depth, 0.0])
+    } else {
+        DVector::from_vec(vec![x0])
+    };
+    let pose = |u: &DVector<f64>| -> (f64, f64, f64) {
+        if full {
+            (u[0], u[1], u[2])
+        } else {
+            (u[0], p.initial_depth, 0.0)
+        }
+    };
+    let steps = if full {
+        vec![0.5, 0.5, 0.005]
+    } else {
+        vec![0.5]
+    };
+    let limits = if full {
+        vec![50.0, 20.0, 0.2]
+    } else {
+        vec![50.0]
+    };
+    let tolerances = if full {
+        vec![FORCE_TOLERANCE, FORCE_TOLERANCE, MOMENT_TOLERANCE]
+    } else {
+        vec![FORCE_TOLERANCE]
+    };
+    let mut r = residual(sim, pose(&u), full)?;
+    for _ in 0..MAX_ITERATIONS {
+        if r.iter().zip(&tolerances).all(|(v, t)| v.abs() < *t) {
+            return Ok(());
+        }
+        let n = u.len();
+        let mut jacobian = DMatrix::zeros(n, n);
+        for j in 0..n {
+            let mut up = u.clone();
+            up[j] += steps[j];
+            let rj = residual(sim, pose(&up), full)?;
+            jacobian.set_column(j, &((rj - &r) / steps[j]));
+        }
+        let mut delta = jacobian
+            .lu()
+            .solve(&(-&r))
+            .ok_or("the static equilibrium's Jacobian is singular")?;
+        for j in 0..n {
+            delta[j] = delta[j].clamp(-limits[j], limits[j]);
+        }
+        let norm = |r: &DVector<f64>| {
+            r.iter()
+                .zip(&tolerances)
+                .map(|(v, t)| (v / t).powi(2))
+                .sum::<f64>()
+        };
+        let mut accepted = false;
+        for _ in 0..8 {
+            let trial = &u + &delta;
+            let rt = residual(sim, pose(&trial), full)?;
+            if norm(&rt) < norm(&r) {
+                u = trial;
+                r = rt;
+                accepted = true;
+                break;
+            }
+            delta /= 2.0;
+        }
+        if !accepted {
+            break;
+        }
+    }
+    // Leave the simulation at the best pose found, and say why it is not an equilibrium.
+    residual(sim, pose(&u), full)?;
+    Err(format!(
+        "no static equilibrium of the moored turbine found (residual {:?} N / N m at x = {:.1} m, depth {:.1} m, pitch {:.2}°)",
+        r.as_slice(),
+        pose(&u).0,
+        pose(&u).1,
+        pose(&u).2.to_degrees()
+    ))
+}
+
+/// Sets the body at rest at (x, 0, depth) with pitch θ, settles the cable, and returns the
+/// body's net earth-frame x and z force and body-frame pitch moment (or the x force alone).
+fn residual(
+    sim: &mut Simulation,
+    (x, depth, pitch): (f64, f64, f64),
+    full: bool,
+) -> Result<DVector<f64>, String> {
+    let body = BodyState {
+        position: Vector3::new(x, 0.0, depth),
+        attitude: frames::attitude(0.0, pitch, 0.0),
+        velocity: Vector3::zeros(),
+        rate: Vector3::zeros(),
+    };
+    sim.set_body(&body);
+    let top = Simulation::attachment(&body).0;
+    let flow = sim.flow().clone();
+    let time = sim.time();
+    let cable = sim.cable_mut();
+    let mut nodes = cable.nodes().to_vec();
+    let n = nodes.len() - 1;
+    if (nodes[n] - top).norm() > 0.0 {
+        // Carry the free nodes along with the top, in proportion to their distance from the
+        // anchor, so that the relaxation starts close to the new shape.
+        let shift = top - nodes[n];
+        for (i, node) in nodes.iter_mut().enumerate().skip(1) {
+            *node += shift * (i as f64 / n as f64);
+        }
+        cable.set_shape(&nodes);
+    }
+    cable.relax(&flow, time, CABLE_TOLERANCE, CABLE_MAX_STEPS)?;
+    let w = sim.loads(time, &body);
+    let f = body.attitude * w.force;
+    Ok(if full {
+        DVector::from_vec(vec![f.x, f.z, w.moment.y])
+    } else {
+        DVector::from_vec(vec![f.x])
+    })
+}

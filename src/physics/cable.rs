@@ -1,0 +1,379 @@
+//! Lumped-mass mooring cable in the formulation of MoorDyn (Hall & Goupee, Ocean Engineering
+//! 104, 2015): N segments, N + 1 nodes; node 0 is the anchor, node N the attachment point on
+//! the body, nodes 1…N−1 carry three translational DOF each.
+//!
+//! Per segment: axial stiffness EA in tension only and internal damping BA·ε̇. Per node (half of
+//! each adjacent segment): structural mass with normal and tangential added mass, wet weight,
+//! quadratic drag of the water relative to the node — normal on d·l, tangential on π·d·l — and
+//! seabed contact (spring and damper per unit length over d·l) below the anchor depth. The
+//! current reaches every node through [`Flow::velocity`].
+//!
+//! Integration: the axial waves of this line (20 segments: 2√(k/m) ≈ 190 rad/s) are far faster
+//! than the body, so the cable is sub-cycled within each body step with semi-implicit
+//! (symplectic) Euler, its top node moved along the body's attachment point, and the seabed
+//! damper — overdamped at MoorDyn's cBot — treated implicitly so it never limits the step. The
+//! sub-step is set once, from the highest axial frequency and damping, at construction.
+//!
+//! Properties (REFERENCE.md §2, the FAU model mask; seed Table 1): length 607 m, diameter
+//! 0.16 m, 46 kg/m, EA 3.91e8 N, normal Cd 1.5. Other coefficients:
+//! - normal added-mass coefficient 1.0: potential flow about a circular cylinder;
+//! - tangential added mass 0: a smooth cylinder entrains no water along its axis (MoorDyn's
+//!   usual Cat = 0 for wire and cable);
+//! - tangential drag coefficient 0.05 on π·d·l: MoorDyn's documented typical value for a
+//!   smooth line (the FAU model has none);
+//! - internal damping: 50 % of critical for a single segment, BA = 0.5·l·√(EA·μ) (REFERENCE.md
+//!   §3 gives BA = ζ(L/N)√(EA·w)). Calibrated: the FAU mask's "1000" has no stated unit, and a
+//!   segment ratio of 0.5 damps the axial ringing that a real polyester line also dissipates
+//!   while leaving the slow modes that move the body (periods > 10 s) practically undamped;
+//! - seabed: kBot 3e6 Pa/m and cBot 3e5 Pa·s/m over d·l (MoorDyn defaults, REFERENCE.md §3).
+
+use super::constants::{GRAVITY, WATER_DENSITY};
+use super::flow::Flow;
+use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CableProperties {
+    /// Unstretched length [m].
+    pub length: f64,
+    pub diameter: f64,
+    /// Structural mass per unit length [kg/m].
+    pub mass_per_length: f64,
+    pub axial_stiffness: f64,
+    pub cd_normal: f64,
+    pub cd_tangential: f64,
+    pub ca_normal: f64,
+    pub ca_tangential: f64,
+    /// Internal damping as a fraction of a single segment's critical damping.
+    pub segment_damping_ratio: f64,
+    pub seabed_stiffness: f64,
+    pub seabed_damping: f64,
+}
+
+impl CableProperties {
+    pub fn baseline(length: f64) -> Self {
+        CableProperties {
+            length,
+            diameter: 0.16,
+            mass_per_length: 46.0,
+            axial_stiffness: 3.91e8,
+            cd_normal: 1.5,
+            cd_tangential: 0.05,
+            ca_normal: 1.0,
+            ca_tangential: 0.0,
+            segment_damping_ratio: 0.5,
+            seabed_stiffness: 3e6,
+            seabed_damping: 3e5,
+        }
+    }
+
+    pub fn area(&self) -> f64 {
+        PI * self.diameter * self.diameter / 4.0
+    }
+
+    /// Weight in water per unit length [N/m].
+    pub fn wet_weight(&self) -> f64 {
+        (self.mass_per_length - WATER_DENSITY * self.area()) * GRAVITY
+    }
+}
+
+/// The cable's state and its precomputed constants.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Cable {
+    props: CableProperties,
+    /// Unstretched segment length [m].
+    l0: f64,
+    /// Internal damping coefficient BA [N s].
+    ba: f64,
+    /// Node mass, and with normal and tangential added mass [kg].
+    mass: f64,
+    mass_normal: f64,
+    mass_tangential: f64,
+    seabed_depth: f64,
+    /// Node positions and velocities, earth frame; node 0 anchor, node N top.
+    pos: Vec<Vector3<f64>>,
+    vel: Vec<Vector3<f64>>,
+    /// Per-node force scratch, kept to avoid allocation.
+    force: Vec<Vector3<f64>>,
+    /// Segment tensions of the last force evaluation [N].
+    tension: Vec<f64>,
+    /// Longest stable sub-step [s].
+    max_substep: f64,
+}
+
+impl Cable {
+    /// A cable of `segments` segments whose nodes start at `nodes` (N + 1 points, anchor first),
+    /// at rest.
+    pub fn new(props: CableProperties, nodes: &[Vector3<f64>], seabed_depth: f64) -> Self {
+        let n = nodes.len() - 1;
+        let l0 = props.length / n as f64;
+        let mu = props.mass_per_length;
+        let ea = props.axial_stiffness;
+        let ba = props.segment_damping_ratio * l0 * (ea * mu).sqrt();
+        let mass = mu * l0;
+        let displaced = WATER_DENSITY * props.area() * l0;
+        let mass_tangential = mass + props.ca_tangential * displaced;
+        // Highest axial mode of a spring chain, ω = 2√(k/m), and its damping ratio. Symplectic
+        // Euler stays stable for ω·dt < 2(√(1+ζ²) − ζ); half of that leaves room for the
+        // transverse, drag and seabed terms.
+        let omega = 2.0 * (ea / l0 / mass_tangential).sqrt();
+        let zeta = (ba / l0) * 2.0 / (2.0 * (ea / l0 * mass_tangential).sqrt());
+        let max_substep = 0.5 * 2.0 * ((1.0 + zeta * zeta).sqrt() - zeta) / omega;
+        Cable {
+            l0,
+            ba,
+            mass,
+            mass_normal: mass + props.ca_normal * displaced,
+            mass_tangential,
+            seabed_depth,
+            pos: nodes.to_vec(),
+            vel: vec![Vector3::zeros(); n + 1],
+            force: vec![Vector3::zeros(); n + 1],
+            tension: vec![0.0; n],
+            max_substep,
+            props,
+        }
+    }
+
+    pub fn segments(&self) -> usize {
+        self.pos.len() - 1
+    }
+
+    pub fn properties(&self) -> &CableProperties {
+        &self.props
+    }
+
+    pub fn nodes(&self) -> &[Vector3<f64>] {
+        &self.pos
+    }
+
+    pub fn velocities(&self) -> &[Vector3<f64>] {
+        &self.vel
+    }
+
+    pub fn max_substep(&self) -> f64 {
+        self.max_substep
+    }
+
+    /// Tension [N] of each segment at the last force evaluation, anchor first.
+    pub fn tensions(&self) -> &[f64] {
+        &self.tension
+    }
+
+    /// Tension of the segment at the anchor [N].
+    pub fn anchor_tension(&self) -> f64 {
+        self.segment_tension(&self.pos[0], &self.pos[1], &self.vel[0], &self.vel[1])
+            .0
+    }
+
+    /// Elevation above the horizontal of the top segment, rising towards the top [rad].
+    pub fn top_angle(&self) -> f64 {
+        let n = self.segments();
+        let d = self.pos[n] - self.pos[n - 1];
+        (-d.z).atan2(d.xy().norm())
+    }
+
+    /// Sets the free nodes' positions (the anchor and top stay) and brings them to rest.
+    pub fn set_shape(&mut self, nodes: &[Vector3<f64>]) {
+        self.pos.copy_from_slice(nodes);
+        self.vel.iter_mut().for_each(|v| *v = Vector3::zeros());
+    }
+
+    /// Axial force of the segment from `a` to `b`: positive in tension, along a→b.
+    #[inline]
+    fn segment_tension(
+        &self,
+        a: &Vector3<f64>,
+        b: &Vector3<f64>,
+        va: &Vector3<f64>,
+        vb: &Vector3<f64>,
+    ) -> (f64, Vector3<f64>) {
+        let d = b - a;
+        let len = d.norm();
+        let q = d / len;
+        let strain = len / self.l0 - 1.0;
+        let strain_rate = q.dot(&(vb - va)) / self.l0;
+        let elastic = if strain > 0.0 {
+            self.props.axial_stiffness * strain
+        } else {
+            0.0
+        };
+        (elastic + self.ba * strain_rate, q)
+    }
+
+    /// Force the cable exerts on the body at the attachment point (earth frame) when the top is
+    /// at `top` moving at `top_vel`, with the free nodes as they are: the top segment's tension
+    /// plus the weight and drag of the top node's half segment, whose small inertia is the
+    /// body's.
+    pub fn top_force(
+        &self,
+        top: &Vector3<f64>,
+        top_vel: &Vector3<f64>,
+        flow: &Flow,
+        t: f64,
+    ) -> Vector3<f64> {
+        let n = self.segments();
+        let (below, vbelow) = (&self.pos[n - 1], &self.vel[n - 1]);
+        let (tension, q) = self.segment_tension(below, top, vbelow, top_vel);
+        let tangent = (top - below).normalize();
+        let half = 0.5;
+        -q * tension + self.node_loads(top, top_vel, &tangent, half, flow, t)
+    }
+
+    /// Wet weight, drag and seabed spring of a node representing `share` of a segment.
+    #[inline]
+    fn node_loads(
+        &self,
+        p: &Vector3<f64>,
+        v: &Vector3<f64>,
+        tangent: &Vector3<f64>,
+        share: f64,
+        flow: &Flow,
+        t: f64,
+    ) -> Vector3<f64> {
+        let l = self.l0 * share;
+        let d = self.props.diameter;
+        let mut f = Vector3::new(0.0, 0.0, self.props.wet_weight() * l);
+        let u = flow.velocity(p, t) - v;
+        let ut = tangent * u.dot(tangent);
+        let un = u - ut;
+        let half_rho = 0.5 * WATER_DENSITY;
+        f += un * (half_rho * self.props.cd_normal * d * l * un.norm());
+        f += ut * (half_rho * self.props.cd_tangential * PI * d * l * ut.norm());
+        let penetration = p.z - self.seabed_depth;
+        if penetration > 0.0 {
+            f.z -= self.props.seabed_stiffness * d * l * penetration;
+        }
+        f
+    }
+
+    /// Sums the forces on every free node into the scratch buffer and records the tensions.
+    fn evaluate(&mut self, flow: &Flow, t: f64) {
+        let n = self.segments();
+        for f in self.force.iter_mut() {
+            *f = Vector3::zeros();
+        }
+        for j in 0..n {
+            let (tension, q) = self.segment_tension(
+                &self.pos[j],
+                &self.pos[j + 1],
+                &self.vel[j],
+                &self.vel[j + 1],
+            );
+            self.tension[j] = tension;
+            self.force[j] += q * tension;
+            self.force[j + 1] -= q * tension;
+        }
+        for i in 1..n {
+            let tangent = (self.pos[i + 1] - self.pos[i - 1]).normalize();
+            let loads = self.node_loads(&self.pos[i], &self.vel[i], &tangent, 1.0, flow, t);
+            self.force[i] += loads;
+        }
+    }
+
+    /// Advances the free nodes over `h` while the top node moves in a straight line from
+    /// `top_start` to `top_end`.
+    pub fn advance(
+        &mut self,
+        h: f64,
+        top_start: &Vector3<f64>,
+        top_end: &Vector3<f64>,
+        flow: &Flow,
+        t: f64,
+    ) {
+        let n = self.segments();
+        let substeps = (h / self.max_substep).ceil().max(1.0) as usize;
+        let dt = h / substeps as f64;
+        let top_vel = (top_end - top_start) / h;
+        let seabed_rate = self.props.seabed_damping * self.props.diameter * self.l0;
+        for k in 0..substeps {
+            let time = t + k as f64 * dt;
+            self.pos[n] = top_start + top_vel * (k as f64 * dt);
+            self.vel[n] = top_vel;
+            self.evaluate(flow, time);
+            for i in 1..n {
+                let tangent = (self.pos[i + 1] - self.pos[i - 1]).normalize();
+                let f = self.force[i];
+                let ft = tangent * f.dot(&tangent);
+                let mut v = self.vel[i]
+                    + (f - ft) * (dt / self.mass_normal)
+                    + ft * (dt / self.mass_tangential);
+                if self.pos[i].z > self.seabed_depth {
+                    // Implicit seabed damper on the vertical velocity.
+                    v.z /= 1.0 + dt * seabed_rate / self.mass_normal;
+                }
+                self.vel[i] = v;
+                self.pos[i] += v * dt;
+            }
+        }
+        self.pos[n] = *top_end;
+        self.vel[n] = top_vel;
+    }
+
+    /// Kinetic energy of the free nodes with their added mass plus the potential of wet
+    /// weight and axial strain [J].
+    pub fn energy(&self) -> f64 {
+        let n = self.segments();
+        let mut e = 0.0;
+        for i in 1..n {
+            let tangent = (self.pos[i + 1] - self.pos[i - 1]).normalize();
+            let v = self.vel[i];
+            let vt = v.dot(&tangent);
+            let vn2 = v.norm_squared() - vt * vt;
+            e += 0.5 * (self.mass_normal * vn2 + self.mass_tangential * vt * vt);
+            e -= self.props.wet_weight() * self.l0 * self.pos[i].z;
+        }
+        for j in 0..n {
+            let strain = (self.pos[j + 1] - self.pos[j]).norm() / self.l0 - 1.0;
+            if strain > 0.0 {
+                e += 0.5 * self.props.axial_stiffness * strain * strain * self.l0;
+            }
+        }
+        e
+    }
+
+    /// Settles the free nodes into their static shape under the current with the anchor and
+    /// top fixed, by dynamic relaxation with kinetic damping (the cable's own dynamics, all
+    /// velocities zeroed whenever the kinetic energy passes a peak). Stops when the largest
+    /// residual force on a free node is below `tolerance` times a node's wet weight, and
+    /// returns that ratio; an error if `max_steps` sub-steps do not get there.
+    pub fn relax(
+        &mut self,
+        flow: &Flow,
+        t: f64,
+        tolerance: f64,
+        max_steps: usize,
+    ) -> Result<f64, String> {
+        let n = self.segments();
+        let top = self.pos[n];
+        let dt = self.max_substep;
+        let node_weight = self.props.wet_weight() * self.l0;
+        let mut last_kinetic = 0.0;
+        for step in 0..max_steps {
+            self.advance(dt, &top, &top, flow, t);
+            let kinetic: f64 = self.vel[1..n].iter().map(|v| v.norm_squared()).sum();
+            if kinetic < last_kinetic {
+                self.vel.iter_mut().for_each(|v| *v = Vector3::zeros());
+                last_kinetic = 0.0;
+            } else {
+                last_kinetic = kinetic;
+            }
+            if step % 64 == 0 {
+                self.evaluate(flow, t);
+                let residual = self.force[1..n]
+                    .iter()
+                    .map(|f| f.norm())
+                    .fold(0.0, f64::max)
+                    / node_weight;
+                if residual < tolerance {
+                    self.vel.iter_mut().for_each(|v| *v = Vector3::zeros());
+                    return Ok(residual);
+                }
+            }
+        }
+        Err(format!(
+            "the cable did not settle into a static shape within {max_steps} relaxation steps"
+        ))
+    }
+}
