@@ -45,7 +45,7 @@ struct DisplayUnit {
     offset: f64,
 }
 
-#[derive(Deserialize)]
+#[derive(Deserialize, Clone)]
 struct Variable {
     name: String,
     vr: u32,
@@ -64,13 +64,47 @@ struct Variable {
     depends: Vec<String>,
     /// None: the initial value may depend on every known (the attribute is left out).
     initial_depends: Option<Vec<String>>,
+    /// A row with `count = n` stands for n variables `name_0`…`name_{n-1}` with value
+    /// references vr…vr+n−1; `{k}` in the description becomes the index and `{f}` the index
+    /// over n − 1.
+    count: Option<u32>,
+}
+
+/// Expands rows with a `count` into their variables.
+fn expand(rows: Vec<Variable>) -> Vec<Variable> {
+    let mut out = Vec::new();
+    for row in rows {
+        match row.count {
+            None => out.push(row),
+            Some(n) => {
+                for k in 0..n {
+                    let mut v = row.clone();
+                    v.name = format!("{}_{k}", row.name);
+                    v.vr = row.vr + k;
+                    let f = if n > 1 {
+                        k as f64 / (n - 1) as f64
+                    } else {
+                        0.0
+                    };
+                    v.description = row
+                        .description
+                        .replace("{k}", &k.to_string())
+                        .replace("{f}", &format!("{}", (f * 1e6).round() / 1e6));
+                    v.count = None;
+                    out.push(v);
+                }
+            }
+        }
+    }
+    out
 }
 
 fn main() {
     println!("cargo:rerun-if-changed={TABLE}");
     println!("cargo:rerun-if-changed=build.rs");
     let text = std::fs::read_to_string(TABLE).expect("read variable table");
-    let table: Table = toml::from_str(&text).expect("parse variable table");
+    let mut table: Table = toml::from_str(&text).expect("parse variable table");
+    table.variable = expand(std::mem::take(&mut table.variable));
     check(&table);
     let guid = guid_of(&text);
     let out = PathBuf::from(std::env::var("OUT_DIR").unwrap());

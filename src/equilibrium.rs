@@ -4,7 +4,7 @@
 //! Unknowns are the body's downstream position x, depth z and pitch θ (roll, yaw and y stay
 //! zero: the turbine and its loads are symmetric about the x–z plane in a current along x).
 //! For each trial pose the cable settles into its lumped-mass static shape under the current
-//! (dynamic relaxation, warm-started from the last shape), and the residual is the body's net
+//! (Newton on the node positions, warm-started from the last shape), and the residual is the body's net
 //! horizontal and vertical force and pitch moment at rest. Newton's method with a
 //! finite-difference Jacobian and step halving drives it to zero. With
 //! `start_at_equilibrium = false` only x is solved, at `initial_depth` and level attitude.
@@ -20,15 +20,20 @@ const FORCE_TOLERANCE: f64 = 5.0;
 const MOMENT_TOLERANCE: f64 = 50.0;
 /// Cable relaxation tolerance, relative to one node's wet weight.
 const CABLE_TOLERANCE: f64 = 1e-7;
-const CABLE_MAX_STEPS: usize = 20_000_000;
 const MAX_ITERATIONS: usize = 60;
 
-/// Places the body and cable of `sim` in static equilibrium (see module docs).
-pub fn settle(sim: &mut Simulation) -> Result<(), String> {
+/// A first guess of the body's distance downstream of the anchor: the cable at nine tenths of
+/// its reach.
+pub fn first_guess_x(cable_length: f64, seabed_depth: f64, depth: f64) -> f64 {
+    let drop = seabed_depth - depth;
+    0.9 * (cable_length.powi(2) - drop.powi(2)).max(0.0).sqrt()
+}
+
+/// Places the body and cable of `sim` in static equilibrium (see module docs): over x, depth
+/// and pitch when `full`, over x alone at `initial_depth` otherwise.
+pub fn settle(sim: &mut Simulation, full: bool) -> Result<(), String> {
     let p = sim.parameters().clone();
-    let drop = p.seabed_depth - p.initial_depth;
-    let x0 = 0.9 * (p.cable_length.powi(2) - drop.powi(2)).max(0.0).sqrt();
-    let full = p.start_at_equilibrium;
+    let x0 = first_guess_x(p.cable_length, p.seabed_depth, p.initial_depth);
     let mut u = if full {
         DVector::from_vec(vec![x0, p.initial_depth, 0.0])
     } else {
@@ -138,7 +143,7 @@ fn residual(
         }
         cable.set_shape(&nodes);
     }
-    cable.relax(&flow, time, CABLE_TOLERANCE, CABLE_MAX_STEPS)?;
+    cable.solve_static(&flow, time, CABLE_TOLERANCE)?;
     let w = sim.loads(time, &body);
     let f = body.attitude * w.force;
     Ok(if full {

@@ -47,7 +47,10 @@ pub struct Inputs {
     pub fill_aft: f64,
 }
 
-#[derive(Clone, Debug, Default, PartialEq)]
+/// Points along the cable reported as outputs: every tenth of its unstretched length.
+pub const CABLE_SHAPE_POINTS: usize = 11;
+
+#[derive(Clone, Debug, PartialEq)]
 pub struct Outputs {
     pub depth: f64,
     pub x: f64,
@@ -67,6 +70,8 @@ pub struct Outputs {
     pub cable_angle_top: f64,
     /// Horizontal distance of the body origin from the anchor [m].
     pub anchor_distance: f64,
+    /// Earth-frame points of the cable at fractions 0, 0.1, …, 1 of its length from the anchor.
+    pub cable_shape: [Vector3<f64>; CABLE_SHAPE_POINTS],
 }
 
 /// Switches for tests that isolate one effect; the FMU always runs with everything on.
@@ -95,14 +100,28 @@ pub struct Simulation {
 impl Simulation {
     /// A moored turbine at time `start`: in static equilibrium for the start inputs, or at rest
     /// at `initial_depth`, level and facing the current, with the cable in its static shape.
-    pub fn new(parameters: Parameters, inputs: Inputs, start: f64) -> Result<Self, String> {
+    /// When no equilibrium is found for the requested start, the second form is used and the
+    /// reason comes back as a warning next to the simulation.
+    pub fn new(
+        parameters: Parameters,
+        inputs: Inputs,
+        start: f64,
+    ) -> Result<(Self, Option<String>), String> {
         validate(&parameters)?;
         let dry = DryBody::baseline();
         let tank = BallastTank::baseline();
         let mass = MassProperties::new(&dry, &tank, inputs.fill_fore, inputs.fill_aft);
         let anchor = Vector3::new(0.0, 0.0, parameters.seabed_depth);
         let body = BodyState {
-            position: Vector3::new(0.0, 0.0, parameters.initial_depth),
+            position: Vector3::new(
+                crate::equilibrium::first_guess_x(
+                    parameters.cable_length,
+                    parameters.seabed_depth,
+                    parameters.initial_depth,
+                ),
+                0.0,
+                parameters.initial_depth,
+            ),
             attitude: frames::attitude(0.0, 0.0, 0.0),
             velocity: Vector3::zeros(),
             rate: Vector3::zeros(),
@@ -132,8 +151,18 @@ impl Simulation {
             cable,
             mass,
         };
-        crate::equilibrium::settle(&mut sim)?;
-        Ok(sim)
+        let warning = if sim.parameters.start_at_equilibrium {
+            crate::equilibrium::settle(&mut sim, true).err().map(|why| {
+                format!("{why}; starting at initial_depth, level, with the cable in its static shape instead")
+            })
+        } else {
+            None
+        };
+        if warning.is_some() || !sim.parameters.start_at_equilibrium {
+            sim.set_body(&body);
+            crate::equilibrium::settle(&mut sim, false)?;
+        }
+        Ok((sim, warning))
     }
 
     pub fn time(&self) -> f64 {
@@ -310,6 +339,10 @@ impl Simulation {
             cable_tension_anchor: self.cable.anchor_tension(),
             cable_angle_top: self.cable.top_angle(),
             anchor_distance: (s.position.xy() - self.cable.nodes()[0].xy()).norm(),
+            cable_shape: std::array::from_fn(|k| {
+                self.cable
+                    .point_at(k as f64 / (CABLE_SHAPE_POINTS - 1) as f64)
+            }),
         }
     }
 }

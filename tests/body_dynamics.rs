@@ -40,7 +40,7 @@ fn simulation(fills: (f64, f64), flow: f64, step: f64) -> Simulation {
         fill_fore: fills.0,
         fill_aft: fills.1,
     };
-    let mut sim = Simulation::new(p, i, 0.0).unwrap();
+    let (mut sim, _) = Simulation::new(p, i, 0.0).unwrap();
     sim.set_options(Options {
         hull_drag: true,
         mooring: false,

@@ -169,9 +169,9 @@ def expect_error(call, instance, categories):
         call()
     assert failure.value.status == fmi2Error, f"{failure.value.function} returned status {failure.value.status}"
     new = LOG[before:]
-    assert any(r.instance == instance and r.status == fmi2Error for r in new), (
-        f"no fmi2Error message logged for instance {instance!r}; logged: {new}"
-    )
+    assert any(
+        r.instance == instance and r.status == fmi2Error for r in new
+    ), f"no fmi2Error message logged for instance {instance!r}; logged: {new}"
     for r in new:
         assert r.category in categories, f"message logged under undeclared category {r.category!r}: {r}"
     return failure.value

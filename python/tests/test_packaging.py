@@ -2,9 +2,12 @@
 
 import ctypes
 import pathlib
+import re
 import zipfile
 
 from fmpy.validation import validate_fmu
+
+from conftest import ROOT
 
 # The FMI 2.0 functions a Co-Simulation FMU exports: 25 common ones and 9 for Co-Simulation.
 FMI2_CS_FUNCTIONS = """
@@ -41,3 +44,13 @@ def test_version_and_platform(new_slave):
     slave = new_slave(instantiate=False)
     assert slave.fmi2GetVersion() == b"2.0"
     assert slave.fmi2GetTypesPlatform() == b"default"
+
+
+def test_readme_documents_every_variable(model_description):
+    """README.md's variable table is a hand-kept copy of variables.toml; the elements of an array
+    such as `cable_x_0` .. `cable_x_10` are documented once as `cable_x_<i>`."""
+    readme = (ROOT / "README.md").read_text()
+    documented = set(re.findall(r"^\| `([^`]+)` \|", readme, flags=re.MULTILINE))
+    names = {v.name for v in model_description.modelVariables}
+    names = {name if name in documented else re.sub(r"_\d+$", "_<i>", name) for name in names}
+    assert sorted(names - documented) == [], "add these to the variables table of README.md"

@@ -78,16 +78,20 @@ impl Instance {
         Ok(())
     }
 
-    /// Brings calculated values up to date before they are read in initialization mode, where
-    /// parameters and inputs may still change.
-    fn refresh_initial_outputs(&mut self) -> Result<(), String> {
-        if self.core.state == State::InitializationMode {
-            let sim = Simulation::new(
+    /// Builds the simulation from the current parameters and inputs if they changed since it
+    /// was last built, and stores its outputs: the moored start is a static solution, so it is
+    /// solved once per change, not once per read.
+    fn prepare(&mut self) -> Result<(), String> {
+        if self.core.dirty || self.core.simulation.is_none() {
+            let (sim, warning) = Simulation::new(
                 self.core.values.parameters(),
                 self.core.values.inputs(),
                 self.core.start_time,
             )?;
             self.core.values.store_outputs(&sim.outputs());
+            self.core.simulation = Some(sim);
+            self.core.start_warning = warning;
+            self.core.dirty = false;
         }
         Ok(())
     }
@@ -97,7 +101,9 @@ impl Instance {
         for &vr in vrs {
             self.variable(vr, ty)?;
         }
-        self.refresh_initial_outputs()?;
+        if self.core.state == State::InitializationMode {
+            self.prepare()?;
+        }
         for (o, &vr) in out.iter_mut().zip(vrs) {
             *o = self.core.values.get(self.variable(vr, ty)?.0);
         }
@@ -115,14 +121,18 @@ impl Instance {
             let i = self.variable(vr, ty)?.0;
             self.core.values.set(i, x);
         }
-        if let Some(sim) = self.core.simulation.as_mut() {
-            sim.set_inputs(self.core.values.inputs());
-            self.core.values.store_outputs(&sim.outputs());
+        match (self.core.state, self.core.simulation.as_mut()) {
+            (State::StepComplete, Some(sim)) => {
+                sim.set_inputs(self.core.values.inputs());
+                self.core.values.store_outputs(&sim.outputs());
+            }
+            _ => self.core.dirty = true,
         }
         Ok(Status::Ok)
     }
 
     pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Result<Status, String> {
+        self.core.dirty = true;
         if !start.is_finite() {
             return Err(format!("startTime {start} is not finite"));
         }
@@ -143,16 +153,18 @@ impl Instance {
         Ok(Status::Ok)
     }
 
+    /// Leaves initialization with the simulation built; fmi2Warning, logged, when the static
+    /// start had to fall back.
     pub fn exit_initialization_mode(&mut self) -> Result<Status, String> {
-        let sim = Simulation::new(
-            self.core.values.parameters(),
-            self.core.values.inputs(),
-            self.core.start_time,
-        )?;
-        self.core.values.store_outputs(&sim.outputs());
-        self.core.simulation = Some(sim);
+        self.prepare()?;
         self.core.state = State::StepComplete;
-        Ok(Status::Ok)
+        match self.core.start_warning.take() {
+            Some(why) => {
+                self.report(Status::Warning, Call::ExitInitializationMode, &why);
+                Ok(Status::Warning)
+            }
+            None => Ok(Status::Ok),
+        }
     }
 
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<Status, String> {

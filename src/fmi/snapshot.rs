@@ -21,8 +21,13 @@ pub struct Core {
     pub values: Values,
     pub start_time: f64,
     pub stop_time: Option<f64>,
-    /// Present from fmi2ExitInitializationMode on.
+    /// Built in initialization mode when first needed, present from
+    /// fmi2ExitInitializationMode on.
     pub simulation: Option<Simulation>,
+    /// A parameter or input changed since `simulation` was built.
+    pub dirty: bool,
+    /// Why the requested start could not be had, once per build.
+    pub start_warning: Option<String>,
 }
 
 impl Core {
@@ -33,6 +38,8 @@ impl Core {
             start_time: 0.0,
             stop_time: None,
             simulation: None,
+            dirty: true,
+            start_warning: None,
         }
     }
 
@@ -103,7 +110,8 @@ mod tests {
     #[test]
     fn round_trip_and_every_corruption_refused() {
         let mut core = Core::new();
-        let mut sim = Simulation::new(core.values.parameters(), core.values.inputs(), 0.0).unwrap();
+        let (mut sim, _) =
+            Simulation::new(core.values.parameters(), core.values.inputs(), 0.0).unwrap();
         sim.advance(10.0).unwrap();
         core.simulation = Some(sim);
         let blob = core.serialize().unwrap();

@@ -1,8 +1,8 @@
 //! The current value of every variable, one slot per row of the variable table, and the
 //! mapping between those slots and the physics' parameters, inputs and outputs.
 
-use super::variables::{slot, vr, Start, VARIABLES};
-use crate::model::{Inputs, Outputs, Parameters};
+use super::variables::{index_of, slot, vr, Start, VARIABLES};
+use crate::model::{Inputs, Outputs, Parameters, CABLE_SHAPE_POINTS};
 use serde::{Deserialize, Serialize};
 
 /// Reals as they are; Integers and Booleans stored exactly as f64 (every i32 and 0/1 is exact).
@@ -69,6 +69,11 @@ impl Values {
         self.set(CABLE_TENSION_ANCHOR, o.cable_tension_anchor);
         self.set(CABLE_ANGLE_TOP, o.cable_angle_top);
         self.set(ANCHOR_DISTANCE, o.anchor_distance);
+        for (k, p) in o.cable_shape.iter().enumerate() {
+            self.set(CABLE_X + k, p.x);
+            self.set(CABLE_Y + k, p.y);
+            self.set(CABLE_DEPTH + k, p.z);
+        }
     }
 }
 
@@ -95,3 +100,12 @@ const CABLE_TENSION_TOP: usize = slot(vr::CABLE_TENSION_TOP);
 const CABLE_TENSION_ANCHOR: usize = slot(vr::CABLE_TENSION_ANCHOR);
 const CABLE_ANGLE_TOP: usize = slot(vr::CABLE_ANGLE_TOP);
 const ANCHOR_DISTANCE: usize = slot(vr::ANCHOR_DISTANCE);
+// The generated table lists each row with a count as consecutive variables.
+const CABLE_X: usize = slot(vr::CABLE_X_0);
+const CABLE_Y: usize = slot(vr::CABLE_Y_0);
+const CABLE_DEPTH: usize = slot(vr::CABLE_DEPTH_0);
+const _: () = {
+    let last = vr::CABLE_X_0 + CABLE_SHAPE_POINTS as u32 - 1;
+    assert!(slot(last) == CABLE_X + CABLE_SHAPE_POINTS - 1);
+    assert!(index_of(last + 1).is_none());
+};

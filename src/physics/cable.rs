@@ -27,9 +27,10 @@
 //!   while leaving the slow modes that move the body (periods > 10 s) practically undamped;
 //! - seabed: kBot 3e6 Pa/m and cBot 3e5 Pa·s/m over d·l (MoorDyn defaults, REFERENCE.md §3).
 
+use super::catenary::{self, CatenaryLine};
 use super::constants::{GRAVITY, WATER_DENSITY};
 use super::flow::Flow;
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
@@ -159,6 +160,15 @@ impl Cable {
     /// Tension [N] of each segment at the last force evaluation, anchor first.
     pub fn tensions(&self) -> &[f64] {
         &self.tension
+    }
+
+    /// The point at `fraction` of the unstretched length from the anchor, interpolated
+    /// linearly between nodes.
+    pub fn point_at(&self, fraction: f64) -> Vector3<f64> {
+        let n = self.segments();
+        let s = fraction.clamp(0.0, 1.0) * n as f64;
+        let j = (s.floor() as usize).min(n - 1);
+        self.pos[j] + (self.pos[j + 1] - self.pos[j]) * (s - j as f64)
     }
 
     /// Tension of the segment at the anchor [N].
@@ -376,4 +386,165 @@ impl Cable {
             "the cable did not settle into a static shape within {max_steps} relaxation steps"
         ))
     }
+
+    /// The largest force on a free node at rest, relative to one node's wet weight.
+    fn static_residual(&mut self, flow: &Flow, t: f64) -> f64 {
+        self.vel.iter_mut().for_each(|v| *v = Vector3::zeros());
+        self.evaluate(flow, t);
+        let n = self.segments();
+        self.force[1..n]
+            .iter()
+            .map(|f| f.norm())
+            .fold(0.0, f64::max)
+            / (self.props.wet_weight() * self.l0)
+    }
+
+    /// Puts the free nodes in their static shape under the current, anchor and top fixed, by
+    /// Newton's method on all node positions: the Jacobian is block-tridiagonal (a node's force
+    /// depends on itself and its two neighbours), formed by nine finite-difference sweeps with
+    /// every third node perturbed at once, and solved by the block Thomas algorithm. Falls back
+    /// on dynamic relaxation if Newton stalls. Returns the final relative residual.
+    pub fn solve_static(&mut self, flow: &Flow, t: f64, tolerance: f64) -> Result<f64, String> {
+        let n = self.segments();
+        let m = n - 1;
+        let eps = 1e-6 * self.l0.max(1.0);
+        let mut r0 = vec![Vector3::zeros(); m];
+        let mut diag = vec![Matrix3::zeros(); m];
+        let mut upper = vec![Matrix3::zeros(); m];
+        let mut lower = vec![Matrix3::zeros(); m];
+        let mut step = vec![Vector3::zeros(); m];
+        let mut residual = self.static_residual(flow, t);
+        for _ in 0..100 {
+            if residual < tolerance {
+                return Ok(residual);
+            }
+            r0.copy_from_slice(&self.force[1..n]);
+            for colour in 0..3 {
+                for d in 0..3 {
+                    for i in (colour..m).step_by(3) {
+                        self.pos[i + 1][d] += eps;
+                    }
+                    self.static_residual(flow, t);
+                    for i in (colour..m).step_by(3) {
+                        self.pos[i + 1][d] -= eps;
+                    }
+                    // Column d of the blocks that couple each node to the perturbed one.
+                    for j in 0..m {
+                        let dr = (self.force[j + 1] - r0[j]) / eps;
+                        if j % 3 == colour {
+                            diag[j].set_column(d, &dr);
+                        } else if j + 1 < m && (j + 1) % 3 == colour {
+                            upper[j].set_column(d, &dr);
+                        } else if j >= 1 && (j - 1) % 3 == colour {
+                            lower[j].set_column(d, &dr);
+                        }
+                    }
+                }
+            }
+            // A slack segment has no stiffness; a spring of a millionth of a segment's axial
+            // stiffness to the current position keeps every pivot invertible without moving
+            // the solution.
+            let regularisation = 1e-6 * self.props.axial_stiffness / self.l0;
+            for block in diag.iter_mut() {
+                *block -= Matrix3::identity() * regularisation;
+            }
+            if !solve_block_tridiagonal(&mut diag, &upper, &lower, &r0, &mut step) {
+                break;
+            }
+            // The Newton step solves J·Δ = −R; cap it so no node jumps past a segment length.
+            let largest = step.iter().map(|s| s.norm()).fold(0.0, f64::max);
+            let mut alpha = (0.25 * self.l0 / largest).min(1.0);
+            let start: Vec<Vector3<f64>> = self.pos[1..n].to_vec();
+            let mut improved = false;
+            for _ in 0..30 {
+                for j in 0..m {
+                    self.pos[j + 1] = start[j] - step[j] * alpha;
+                }
+                let trial = self.static_residual(flow, t);
+                if trial < residual {
+                    residual = trial;
+                    improved = true;
+                    break;
+                }
+                alpha *= 0.5;
+            }
+            if !improved {
+                self.pos[1..n].copy_from_slice(&start);
+                break;
+            }
+        }
+        if residual < tolerance {
+            return Ok(residual);
+        }
+        self.relax(flow, t, tolerance, 50_000_000)
+    }
+
+    /// The elastic catenary with seabed contact (no current) between the anchor `nodes[0]` and
+    /// the top `nodes[N]`, as node positions: the first guess of the static shape. None if the
+    /// catenary has no solution for these ends.
+    pub fn catenary_shape(
+        props: &CableProperties,
+        anchor: &Vector3<f64>,
+        top: &Vector3<f64>,
+        segments: usize,
+    ) -> Option<Vec<Vector3<f64>>> {
+        let horizontal = (top - anchor).xy();
+        let xf = horizontal.norm();
+        let zf = anchor.z - top.z;
+        let line = CatenaryLine {
+            length: props.length,
+            weight_per_length: props.wet_weight(),
+            axial_stiffness: props.axial_stiffness,
+            seabed_friction: 0.0,
+        };
+        let solution = catenary::solve(xf, zf, &line).ok()?;
+        let dir = if xf > 0.0 {
+            horizontal / xf
+        } else {
+            nalgebra::Vector2::x()
+        };
+        let mut nodes: Vec<Vector3<f64>> = solution
+            .node_positions(segments)
+            .into_iter()
+            .map(|(x, z)| Vector3::new(anchor.x + dir.x * x, anchor.y + dir.y * x, anchor.z - z))
+            .collect();
+        nodes[0] = *anchor;
+        nodes[segments] = *top;
+        Some(nodes)
+    }
+}
+
+/// Solves the block-tridiagonal system with diagonal `diag`, super-diagonal `upper` and
+/// sub-diagonal `lower` blocks for J·x = r (x into `x`); `diag` is overwritten. False if a
+/// pivot block is singular.
+fn solve_block_tridiagonal(
+    diag: &mut [Matrix3<f64>],
+    upper: &[Matrix3<f64>],
+    lower: &[Matrix3<f64>],
+    r: &[Vector3<f64>],
+    x: &mut [Vector3<f64>],
+) -> bool {
+    let m = diag.len();
+    x.copy_from_slice(r);
+    for i in 1..m {
+        let Some(inv) = diag[i - 1].try_inverse() else {
+            return false;
+        };
+        let l = lower[i] * inv;
+        diag[i] -= l * upper[i - 1];
+        let prev = x[i - 1];
+        x[i] -= l * prev;
+    }
+    for i in (0..m).rev() {
+        let Some(inv) = diag[i].try_inverse() else {
+            return false;
+        };
+        let rhs = if i + 1 < m {
+            x[i] - upper[i] * x[i + 1]
+        } else {
+            x[i]
+        };
+        x[i] = inv * rhs;
+    }
+    x.iter().all(|v| v.iter().all(|c| c.is_finite()))
 }

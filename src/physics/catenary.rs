@@ -311,7 +311,7 @@ impl Equations {
             let sq = 1.0f64.hypot(q);
             let d = w * l / h;
             let x = h / w * asinh_difference(p, q, d) + h * l / ea;
-            let z = l * (p + q) / (sp + sq) + (v * l - 0.5 * w * l * l) / ea;
+            let z = h / w * root_difference(p, q, d) + (v * l - 0.5 * w * l * l) / ea;
             let cross = (1.0 / sp - 1.0 / sq) / w;
             let jacobian = [
                 [
@@ -474,7 +474,7 @@ impl CatenarySolution {
                 let d = w * s / h;
                 let p = q + d;
                 let x = h / w * asinh_difference(p, q, d) + h * s / ea;
-                let z = s * (p + q) / (1.0f64.hypot(p) + 1.0f64.hypot(q)) + stretch_z;
+                let z = h / w * root_difference(p, q, d) + stretch_z;
                 (x, z)
             }
             Profile::Touchdown => {
@@ -501,7 +501,8 @@ impl CatenarySolution {
             Profile::Slack => {
                 let lb = self.seabed_length;
                 if s <= lb {
-                    (self.xf * s / lb, 0.0)
+                    // lb ≥ XF here; lb = 0 only for a vertical line exactly as long as lH.
+                    (if lb > 0.0 { self.xf * s / lb } else { 0.0 }, 0.0)
                 } else {
                     let u = s - lb;
                     (self.xf, u + w * u * u / (2.0 * ea))
@@ -525,7 +526,7 @@ impl CatenarySolution {
                     0.0
                 } else {
                     let s0 = self.zero_tension_length();
-                    if s <= s0 {
+                    if s < s0 {
                         0.0
                     } else {
                         self.ha + self.line.seabed_friction * w * (s - s0)
@@ -587,10 +588,26 @@ mod tests {
     }
 
     fn assert_reproduces_spans(xf: f64, zf: f64, line: &CatenaryLine, sol: &CatenarySolution) {
-        let (x, z) = spans_by_hand(sol.hf, sol.vf, line);
+        let (x, z) = if sol.profile == Profile::Slack {
+            // Vertical hanging part of length VF/w; the laid part must fit under the fairlead.
+            let lh = sol.vf / line.weight_per_length;
+            assert!(line.length - lh >= xf, "{sol:?}");
+            (xf, lh + sol.vf * lh / (2.0 * line.axial_stiffness))
+        } else if sol.hf == 0.0 {
+            // Vertical and taut: mean tension VA + wL/2 over the whole length.
+            let l = line.length;
+            let mean = sol.va + 0.5 * line.weight_per_length * l;
+            (0.0, l + mean * l / line.axial_stiffness)
+        } else {
+            spans_by_hand(sol.hf, sol.vf, line)
+        };
+        // The plain formulas lose (HF/w)·ε·√(1 + (VF/HF)²) to cancellation (it matters only for
+        // very taut, very stiff lines), so that much round-off is allowed on top of 1e-9.
         let span = xf.hypot(zf);
+        let round_off = 16.0 * f64::EPSILON * sol.hf.hypot(sol.vf) / line.weight_per_length;
+        let allowed = 1e-9 * span + round_off;
         assert!(
-            (x - xf).abs() <= 1e-9 * span && (z - zf).abs() <= 1e-9 * span,
+            (x - xf).abs() <= allowed && (z - zf).abs() <= allowed,
             "XF {xf} → {x}, ZF {zf} → {z} ({sol:?})"
         );
     }
@@ -616,10 +633,12 @@ mod tests {
     #[test]
     fn slack_case_reproduces_the_spans() {
         let line = turbine_line();
-        let sol = solve(300.0, TURBINE_ZF, &line).unwrap();
+        // The slack limit is XF = L − lH = 357 m; past it part of the line still rests on the
+        // seabed, with tension.
+        let sol = solve(450.0, TURBINE_ZF, &line).unwrap();
         assert_eq!(sol.profile, Profile::Touchdown);
-        assert!(sol.seabed_length > 0.0 && sol.va == 0.0);
-        assert_reproduces_spans(300.0, TURBINE_ZF, &line, &sol);
+        assert!(sol.seabed_length > 0.0 && sol.va == 0.0 && sol.hf > 0.0);
+        assert_reproduces_spans(450.0, TURBINE_ZF, &line, &sol);
     }
 
     #[test]
@@ -705,7 +724,11 @@ mod tests {
                 let ds = 1e-4;
                 let (x1, z1) = sol.position(line.length - ds);
                 let (x2, z2) = sol.position(line.length);
-                assert!(close((z2 - z1) / (x2 - x1), sol.vf / sol.hf, 1e-5));
+                if sol.hf > 0.0 {
+                    assert!(close((z2 - z1) / (x2 - x1), sol.vf / sol.hf, 1e-5));
+                } else {
+                    assert_eq!(x1, x2);
+                }
                 assert!(close(x2, xf, 1e-9) && close(z2, TURBINE_ZF, 1e-9));
             }
         }
@@ -740,14 +763,19 @@ mod tests {
             let xf = 100.0 + 10.0 * i as f64;
             let sol = solve(xf, TURBINE_ZF, &line).unwrap();
             assert_reproduces_spans(xf, TURBINE_ZF, &line, &sol);
-            if i % 5 == 0 || i == 46 {
+            if i % 5 == 0 || xf >= 520.0 {
                 eprintln!(
                     "{xf:7.1} {:13.3} {:13.3} {:9.3} {:9.3} {:10.3} {:?}",
                     sol.hf, sol.vf, sol.seabed_length, sol.touchdown_x, sol.va, sol.profile
                 );
             }
             if let Some(p) = previous {
-                assert!(sol.hf > p.hf, "HF not increasing at XF = {xf}");
+                // HF is zero up to the slack limit, then grows.
+                if sol.profile == Profile::Slack {
+                    assert_eq!(sol.hf, 0.0);
+                } else {
+                    assert!(sol.hf > p.hf, "HF not increasing at XF = {xf}");
+                }
                 assert!(sol.vf >= p.vf, "VF not increasing at XF = {xf}");
                 assert!(sol.seabed_length <= p.seabed_length);
             }
@@ -755,8 +783,14 @@ mod tests {
         }
         let last = previous.unwrap();
         assert_eq!(last.profile, Profile::Suspended);
-        let slack = solve(100.0, TURBINE_ZF, &line).unwrap();
-        assert_eq!(slack.profile, Profile::Touchdown);
+        assert_eq!(
+            solve(100.0, TURBINE_ZF, &line).unwrap().profile,
+            Profile::Slack
+        );
+        assert_eq!(
+            solve(400.0, TURBINE_ZF, &line).unwrap().profile,
+            Profile::Touchdown
+        );
     }
 
     #[test]
@@ -775,14 +809,25 @@ mod tests {
             assert!((z - TURBINE_ZF).abs() <= 1e-9 * TURBINE_ZF, "z {z}");
             for pair in nodes.windows(2) {
                 assert!(pair[1].0 >= pair[0].0 && pair[1].1 >= pair[0].1);
-                // Each segment is at least as long as its unstretched length when taut...
-                let seg = (pair[1].0 - pair[0].0).hypot(pair[1].1 - pair[0].1);
-                if sol.profile != Profile::Slack {
-                    assert!(seg >= line.length / 40.0 * (1.0 - 1e-12));
-                    // ... and stretched by no more than the largest tension allows.
-                    let t_max = sol.hf.hypot(sol.vf);
-                    assert!(seg <= line.length / 40.0 * (1.0 + t_max / line.axial_stiffness));
-                }
+            }
+            if sol.profile != Profile::Slack {
+                // The shape's stretched length is L + ∫T/EA ds of the tension profile.
+                let n = 20_000;
+                let fine = sol.node_positions(n);
+                let polyline: f64 = fine
+                    .windows(2)
+                    .map(|p| (p[1].0 - p[0].0).hypot(p[1].1 - p[0].1))
+                    .sum();
+                let ds = line.length / n as f64;
+                let stretch: f64 = (0..n)
+                    .map(|i| sol.tension((i as f64 + 0.5) * ds) * ds / line.axial_stiffness)
+                    .sum();
+                assert!(stretch > 0.0);
+                assert!(
+                    (polyline - line.length - stretch).abs() <= 1e-3 * stretch,
+                    "polyline {polyline} vs {} + {stretch}",
+                    line.length
+                );
             }
             if sol.profile == Profile::Touchdown {
                 let (x_td, z_td) = sol.position(sol.seabed_length);
@@ -819,20 +864,26 @@ mod tests {
     #[test]
     fn converges_over_a_wide_range_of_lines() {
         let mut count = 0;
-        for &ea in &[1e5, 1e7, 3.91e8, 1e11, 1e15] {
-            for &cb in &[0.0, 1.0] {
-                for &zf in &[1.0, 50.0, 250.0, 1000.0] {
-                    for &l in &[100.0, 607.0, 2000.0] {
+        for &ea in &[1e5f64, 1e7, 3.91e8, 1e11, 1e15] {
+            for &cb in &[0.0f64, 1.0] {
+                for &zf in &[1.0f64, 50.0, 250.0, 1000.0] {
+                    for &l in &[100.0f64, 607.0, 2000.0] {
+                        // From the slack limit to 3 % beyond the straight line (or to a
+                        // span of L/2 when L < ZF and the line must stretch to reach).
+                        let w = 249.0;
+                        let hanging = 2.0 * zf / (1.0 + (1.0 + 2.0 * zf * w / ea).sqrt());
+                        let x0 = (l - hanging).max(0.0);
+                        let x1 = if l > zf {
+                            1.03 * (l * l - zf * zf).sqrt()
+                        } else {
+                            0.5 * l
+                        };
                         for k in 0..=24 {
-                            // From slack to 4 % longer than the line's straight length.
-                            let d = l * (0.2 + 0.035 * k as f64);
-                            if d <= zf {
-                                continue;
-                            }
-                            let xf = (d * d - zf * zf).sqrt();
+                            let xf = x0 + (x1 - x0) * k as f64 / 24.0;
+                            let d = xf.hypot(zf);
                             let line = CatenaryLine {
                                 length: l,
-                                weight_per_length: 249.0,
+                                weight_per_length: w,
                                 axial_stiffness: ea,
                                 seabed_friction: cb,
                             };
@@ -847,12 +898,56 @@ mod tests {
                                 solve_with_guess(xf, zf, &line, Some((sol.hf, sol.vf))).unwrap();
                             assert!(warm.iterations <= 1, "{warm:?}");
                             count += 1;
+                            // ... and from a poor guess it still converges.
+                            let poor = solve_with_guess(xf, zf, &line, Some((1.0, 1e9))).unwrap();
+                            assert!(
+                                close(poor.hf, sol.hf, 1e-6)
+                                    || (poor.hf - sol.hf).abs() < 1e-6 * sol.vf
+                            );
+                            assert!(close(poor.vf, sol.vf, 1e-6));
                         }
                     }
                 }
             }
         }
         assert!(count > 1000);
+    }
+
+    #[test]
+    fn jacobian_matches_finite_differences() {
+        // Points in each branch: suspended, contact without friction, contact with friction
+        // reaching the anchor (xB < 0) and stopping short of it (xB > 0).
+        let cases = [
+            (0.0, 2e5, 5e4),
+            (0.0, 9e4, 3e4),
+            (0.3, 9e4, 3e4),
+            (2.0, 6e4, 1e4),
+        ];
+        for (cb, v, h) in cases {
+            let line = CatenaryLine {
+                seabed_friction: cb,
+                ..turbine_line()
+            };
+            let eq = Equations {
+                xf: 400.0,
+                zf: TURBINE_ZF,
+                line,
+            };
+            let (_, j) = eq.evaluate(h, v);
+            for (col, (dh, dv)) in [(1e-3 * h, 0.0), (0.0, 1e-3 * v)].into_iter().enumerate() {
+                let (rp, _) = eq.evaluate(h + dh, v + dv);
+                let (rm, _) = eq.evaluate(h - dh, v - dv);
+                let step = dh + dv;
+                for row in 0..2 {
+                    let fd = (rp[row] - rm[row]) / (2.0 * step);
+                    assert!(
+                        (j[row][col] - fd).abs() <= 1e-5 * (j[row][col].abs() + fd.abs()) + 1e-12,
+                        "CB {cb}, HF {h}, VF {v}: J[{row}][{col}] = {} vs {fd}",
+                        j[row][col]
+                    );
+                }
+            }
+        }
     }
 
     #[test]

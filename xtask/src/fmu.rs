@@ -27,8 +27,12 @@ pub fn run() -> Result<PathBuf> {
             DOCUMENTATION_HTML.as_bytes(),
         ),
     ];
-    // Written to a temporary name and renamed, so a reader never sees a half-written FMU.
-    let partial = dir.join(format!("{MODEL_IDENTIFIER}.fmu.partial"));
+    // Written to a temporary name and renamed, so a reader never sees a half-written FMU; the
+    // name is per process because two builds may package at the same time.
+    let partial = dir.join(format!(
+        "{MODEL_IDENTIFIER}.fmu.{}.partial",
+        std::process::id()
+    ));
     write_zip(&partial, &entries)
         .map_err(|e| format!("cannot write {}: {e}", partial.display()))?;
     std::fs::rename(&partial, &path)

@@ -1,0 +1,142 @@
+"""The default scenario of the DualRotorOCT FMU through FMPy: a CSV of every output, a plot of the
+main ones and their final values.
+
+Run by `cargo xtask demo`; by hand: .venv/bin/python python/demo.py [--start fill_fore=0.75 ...]
+"""
+
+import argparse
+import pathlib
+import re
+
+import matplotlib
+
+matplotlib.use("Agg")  # headless: CI and servers have no display
+
+import matplotlib.pyplot as plt  # noqa: E402
+from fmpy import read_model_description, simulate_fmu  # noqa: E402
+from fmpy.util import write_csv  # noqa: E402
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+
+# Outputs plotted when the FMU has them, in panel order; outputs added later (power, cable tensions)
+# join by name. Depth is positive down, so its axis is inverted to show the body going down.
+PANELS = ["depth", "pitch", "x", "net_buoyancy"]
+LATER_PANELS = ("power", "tension", "rotor_speed")
+INVERTED = {"depth"}
+
+
+def parse_args():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--fmu", type=pathlib.Path, default=ROOT / "target/fmu/DualRotorOCT.fmu")
+    parser.add_argument("--out", type=pathlib.Path, default=ROOT / "target/demo")
+    parser.add_argument("--stop-time", type=float, help="default: the FMU's DefaultExperiment stopTime")
+    parser.add_argument("--output-interval", type=float, default=1.0)
+    parser.add_argument(
+        "--start", action="append", default=[], metavar="NAME=VALUE", help="start value of an input or parameter"
+    )
+    return parser.parse_args()
+
+
+def display(model_description, variable):
+    """(unit label, factor, offset) to show a variable in its display unit, else in its SI unit."""
+    unit = variable.unit or (variable.declaredType.unit if variable.declaredType else None) or ""
+    if variable.displayUnit:
+        for definition in model_description.unitDefinitions:
+            if definition.name == unit:
+                for d in definition.displayUnits:
+                    if d.name == variable.displayUnit:
+                        return d.name, d.factor, d.offset
+    return unit, 1.0, 0.0
+
+
+def families(names):
+    """Names in order, the elements of an array (cable_x_0, cable_x_1, ...) gathered as cable_x_<i>."""
+    groups = {}
+    for name in names:
+        element = re.fullmatch(r"(.+)_(\d+)", name)
+        groups.setdefault(f"{element.group(1)}_<i>" if element else name, []).append(name)
+    return groups
+
+
+def short(description, limit=90):
+    """The description up to its first parenthesis, cut to fit a panel title."""
+    text = (description or "").split(" (")[0]
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+def plot(result, model_description, variables, path):
+    names = [n for n in PANELS if n in variables]
+    names += [n for n in variables if n not in names and any(key in n for key in LATER_PANELS)]
+    fig, axes = plt.subplots(len(names), 1, sharex=True, figsize=(9, 2.3 * len(names)), squeeze=False)
+    time_min = result["time"] / 60.0
+    for ax, name in zip(axes[:, 0], names):
+        label, factor, offset = display(model_description, variables[name])
+        values = result[name] * factor + offset
+        ax.plot(time_min, values)
+        ax.set_ylabel(f"{name} [{label}]" if label and label != "1" else name)
+        ax.grid(True, alpha=0.3)
+        # Absolute tick labels, and no zooming into round-off: a near-constant signal looks flat.
+        ax.ticklabel_format(axis="y", useOffset=False)
+        low, high = float(values.min()), float(values.max())
+        min_span = 1e-3 * max(abs(low), abs(high), 1e-9)
+        if high - low < min_span:
+            middle = 0.5 * (low + high)
+            ax.set_ylim(middle - min_span, middle + min_span)
+        title = short(variables[name].description)
+        if name in INVERTED:
+            ax.invert_yaxis()
+            title += " (axis points down)"
+        ax.set_title(title, fontsize=9)
+    axes[-1, 0].set_xlabel("time [min]")
+    fig.suptitle(model_description.modelName)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def main():
+    args = parse_args()
+    if not args.fmu.is_file():
+        raise SystemExit(f"{args.fmu} is missing: run `cargo xtask fmu` first")
+    model_description = read_model_description(str(args.fmu))
+    variables = {v.name: v for v in model_description.modelVariables}
+    outputs = [v.name for v in model_description.modelVariables if v.causality == "output"]
+    stop_time = args.stop_time or float(model_description.defaultExperiment.stopTime)
+    start_values = {}
+    for item in args.start:
+        name, _, value = item.partition("=")
+        start_values[name] = float(value)
+
+    result = simulate_fmu(
+        str(args.fmu),
+        stop_time=stop_time,
+        output_interval=args.output_interval,
+        start_values=start_values,
+        output=outputs,
+    )
+
+    args.out.mkdir(parents=True, exist_ok=True)
+    csv_path, png_path = args.out / "demo.csv", args.out / "demo.png"
+    write_csv(str(csv_path), result)
+    plot(result, model_description, variables, png_path)
+
+    print(f"{model_description.modelName}: {stop_time:g} s simulated, start values {start_values or 'default'}")
+    print(f"final values at t = {result['time'][-1]:g} s:")
+    for key, members in families(outputs).items():
+        unit = variables[members[0]].unit or ""
+        if len(members) > 1:
+            values = ", ".join(f"{float(result[n][-1]):.6g}" for n in members)
+            print(f"  {key:<22} [{unit}] {values}")
+            continue
+        value = float(result[key][-1])
+        label, factor, offset = display(model_description, variables[key])
+        shown = f"{value:14.6g} {unit}"
+        if label != unit:
+            shown += f"   ({value * factor + offset:.6g} {label})"
+        print(f"  {key:<22} {shown}")
+    print(f"wrote {csv_path}")
+    print(f"wrote {png_path}")
+
+
+if __name__ == "__main__":
+    main()
