@@ -16,8 +16,8 @@ use nalgebra::{DMatrix, DVector, Vector3};
 
 /// Force and moment residuals accepted as equilibrium [N], [N m]: far below anything that
 /// moves the 240 t body measurably in a minute.
-const FORCE_TOLERANCE: f64 = 5.0;
-const MOMENT_TOLERANCE: f64 = 50.0;
+const FORCE_TOLERANCE: f64 = 0.5;
+const MOMENT_TOLERANCE: f64 = 5.0;
 /// Cable relaxation tolerance, relative to one node's wet weight.
 const CABLE_TOLERANCE: f64 = 1e-7;
 const MAX_ITERATIONS: usize = 60;
@@ -132,15 +132,11 @@ fn residual(
     let flow = sim.flow().clone();
     let time = sim.time();
     let cable = sim.cable_mut();
+    // Only the top moves: the free nodes keep their taut static shape, which Newton needs.
     let mut nodes = cable.nodes().to_vec();
     let n = nodes.len() - 1;
-    if (nodes[n] - top).norm() > 0.0 {
-        // Carry the free nodes along with the top, in proportion to their distance from the
-        // anchor, so that the relaxation starts close to the new shape.
-        let shift = top - nodes[n];
-        for (i, node) in nodes.iter_mut().enumerate().skip(1) {
-            *node += shift * (i as f64 / n as f64);
-        }
+    if nodes[n] != top {
+        nodes[n] = top;
         cable.set_shape(&nodes);
     }
     cable.solve_static(&flow, time, CABLE_TOLERANCE)?;

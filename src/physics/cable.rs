@@ -101,6 +101,9 @@ pub struct Cable {
     tension: Vec<f64>,
     /// Longest stable sub-step [s].
     max_substep: f64,
+    /// Axial stiffness in compression [N]: zero, except while Newton searches for the static
+    /// shape (see [`Cable::solve_static`]).
+    compression_stiffness: f64,
 }
 
 impl Cable {
@@ -133,6 +136,7 @@ impl Cable {
             force: vec![Vector3::zeros(); n + 1],
             tension: vec![0.0; n],
             max_substep,
+            compression_stiffness: 0.0,
             props,
         }
     }
@@ -207,7 +211,7 @@ impl Cable {
         let elastic = if strain > 0.0 {
             self.props.axial_stiffness * strain
         } else {
-            0.0
+            self.compression_stiffness * strain
         };
         (elastic + self.ba * strain_rate, q)
     }
@@ -251,10 +255,7 @@ impl Cable {
         let half_rho = 0.5 * WATER_DENSITY;
         f += un * (half_rho * self.props.cd_normal * d * l * un.norm());
         f += ut * (half_rho * self.props.cd_tangential * PI * d * l * ut.norm());
-        let penetration = p.z - self.seabed_depth;
-        if penetration > 0.0 {
-            f.z -= self.props.seabed_stiffness * d * l * penetration;
-        }
+        f.z -= self.props.seabed_stiffness * d * l * smooth_penetration(p.z - self.seabed_depth);
         f
     }
 
@@ -387,24 +388,54 @@ impl Cable {
         ))
     }
 
-    /// The largest force on a free node at rest, relative to one node's wet weight.
-    fn static_residual(&mut self, flow: &Flow, t: f64) -> f64 {
+    /// The largest force on a free node at rest, and the root-sum-square of all of them, each
+    /// relative to one node's wet weight.
+    fn static_residual(&mut self, flow: &Flow, t: f64) -> (f64, f64) {
         self.vel.iter_mut().for_each(|v| *v = Vector3::zeros());
         self.evaluate(flow, t);
         let n = self.segments();
-        self.force[1..n]
+        let scale = self.props.wet_weight() * self.l0;
+        let largest = self.force[1..n]
             .iter()
             .map(|f| f.norm())
             .fold(0.0, f64::max)
-            / (self.props.wet_weight() * self.l0)
+            / scale;
+        let rss = self.force[1..n]
+            .iter()
+            .map(|f| f.norm_squared())
+            .sum::<f64>()
+            .sqrt()
+            / scale;
+        (largest, rss)
     }
 
     /// Puts the free nodes in their static shape under the current, anchor and top fixed, by
     /// Newton's method on all node positions: the Jacobian is block-tridiagonal (a node's force
     /// depends on itself and its two neighbours), formed by nine finite-difference sweeps with
-    /// every third node perturbed at once, and solved by the block Thomas algorithm. Falls back
-    /// on dynamic relaxation if Newton stalls. Returns the final relative residual.
+    /// every third node perturbed at once, and solved by the block Thomas algorithm. Newton
+    /// needs taut segments to start from: from a nearby static shape it converges in a few
+    /// steps, from a catenary's node positions (whose chords are shorter than its arcs, so every
+    /// segment is slack) it stalls, and dynamic relaxation takes over. Returns the final
+    /// relative residual.
     pub fn solve_static(&mut self, flow: &Flow, t: f64, tolerance: f64) -> Result<f64, String> {
+        // A slack segment has no stiffness, and Newton's linearisation fails on it. Searching
+        // with a thousandth of EA in compression removes that; the line's static shape has
+        // every segment in tension, so the answer is the same, which the closing solve with
+        // the true law checks.
+        self.compression_stiffness = 1e-3 * self.props.axial_stiffness;
+        let searched = self.newton(flow, t, tolerance, 50);
+        self.compression_stiffness = 0.0;
+        if searched.is_some() {
+            if let Some(r) = self.newton(flow, t, tolerance, 10) {
+                return Ok(r);
+            }
+        }
+        self.relax(flow, t, tolerance, 50_000_000)
+    }
+
+    /// Newton's method for the static shape (see [`Cable::solve_static`]); the residual reached,
+    /// or None if it is still above `tolerance` after `iterations`.
+    fn newton(&mut self, flow: &Flow, t: f64, tolerance: f64, iterations: usize) -> Option<f64> {
         let n = self.segments();
         let m = n - 1;
         let eps = 1e-6 * self.l0.max(1.0);
@@ -413,10 +444,12 @@ impl Cable {
         let mut upper = vec![Matrix3::zeros(); m];
         let mut lower = vec![Matrix3::zeros(); m];
         let mut step = vec![Vector3::zeros(); m];
-        let mut residual = self.static_residual(flow, t);
-        for _ in 0..100 {
+        let (mut residual, mut rss) = self.static_residual(flow, t);
+        let mu_min = 1e-6 * self.props.axial_stiffness / self.l0;
+        let mut mu = mu_min;
+        for _ in 0..iterations {
             if residual < tolerance {
-                return Ok(residual);
+                return Some(residual);
             }
             r0.copy_from_slice(&self.force[1..n]);
             for colour in 0..3 {
@@ -441,42 +474,41 @@ impl Cable {
                     }
                 }
             }
-            // A slack segment has no stiffness; a spring of a millionth of a segment's axial
-            // stiffness to the current position keeps every pivot invertible without moving
-            // the solution.
-            let regularisation = 1e-6 * self.props.axial_stiffness / self.l0;
-            for block in diag.iter_mut() {
-                *block -= Matrix3::identity() * regularisation;
-            }
-            if !solve_block_tridiagonal(&mut diag, &upper, &lower, &r0, &mut step) {
-                break;
-            }
-            // The Newton step solves J·Δ = −R; cap it so no node jumps past a segment length.
-            let largest = step.iter().map(|s| s.norm()).fold(0.0, f64::max);
-            let mut alpha = (0.25 * self.l0 / largest).min(1.0);
+            // Levenberg–Marquardt: a spring μ from every node to where it is now keeps slack
+            // segments' pivots invertible and shortens steps the linearisation does not
+            // support; μ grows tenfold after a failed step and shrinks after a good one.
             let start: Vec<Vector3<f64>> = self.pos[1..n].to_vec();
             let mut improved = false;
-            for _ in 0..30 {
-                for j in 0..m {
-                    self.pos[j + 1] = start[j] - step[j] * alpha;
+            for _ in 0..16 {
+                let mut pivots = diag.clone();
+                for block in pivots.iter_mut() {
+                    *block -= Matrix3::identity() * mu;
                 }
-                let trial = self.static_residual(flow, t);
-                if trial < residual {
-                    residual = trial;
-                    improved = true;
-                    break;
+                if solve_block_tridiagonal(&mut pivots, &upper, &lower, &r0, &mut step) {
+                    // J·Δ = −R, each node's move capped at a quarter segment.
+                    let cap = 0.25 * self.l0;
+                    for j in 0..m {
+                        let d = step[j];
+                        let scale = (cap / d.norm()).min(1.0);
+                        self.pos[j + 1] = start[j] - d * scale;
+                    }
+                    // Newton's direction descends the sum of squares, not the largest term.
+                    let (largest, trial) = self.static_residual(flow, t);
+                    if trial < rss {
+                        (residual, rss) = (largest, trial);
+                        improved = true;
+                        mu = (mu / 3.0).max(mu_min);
+                        break;
+                    }
                 }
-                alpha *= 0.5;
+                mu *= 10.0;
             }
             if !improved {
                 self.pos[1..n].copy_from_slice(&start);
                 break;
             }
         }
-        if residual < tolerance {
-            return Ok(residual);
-        }
-        self.relax(flow, t, tolerance, 50_000_000)
+        (residual < tolerance).then_some(residual)
     }
 
     /// The elastic catenary with seabed contact (no current) between the anchor `nodes[0]` and
@@ -511,6 +543,23 @@ impl Cable {
         nodes[0] = *anchor;
         nodes[segments] = *top;
         Some(nodes)
+    }
+}
+
+/// Width over which the seabed spring engages [m]: a millimetre, far below anything the line's
+/// shape resolves, so that the contact force is smooth and Newton's method converges on it.
+const SEABED_SMOOTHING: f64 = 1e-3;
+
+/// max(p, 0), smoothed: δ·ln(1 + e^(p/δ)), exact to 4.5e-5·δ beyond ten widths.
+#[inline]
+fn smooth_penetration(p: f64) -> f64 {
+    let x = p / SEABED_SMOOTHING;
+    if x > 30.0 {
+        p
+    } else if x < -30.0 {
+        0.0
+    } else {
+        SEABED_SMOOTHING * x.exp().ln_1p()
     }
 }
 

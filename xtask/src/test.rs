@@ -12,7 +12,8 @@ pub fn run() -> Result {
     let rust = exec(
         cargo()
             .env("DUAL_ROTOR_OCT_FMU", &fmu)
-            .args(["test", "--workspace"]),
+            // Release: the physics tests integrate minutes of simulated time.
+            .args(["test", "--release", "--workspace"]),
     );
     let python = exec(
         Command::new(setup::venv_python())
