@@ -30,7 +30,7 @@ fn simulation(fills: (f64, f64), flow: f64, step: f64) -> Simulation {
     let p = Parameters {
         initial_depth: 75.0,
         solver_step: step,
-        cable_segments: 4,
+        cable_segments: 20,
         cable_length: 607.0,
         seabed_depth: 325.0,
         start_at_equilibrium: false,

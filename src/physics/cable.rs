@@ -334,6 +334,8 @@ impl Cable {
             let vn2 = v.norm_squared() - vt * vt;
             e += 0.5 * (self.mass_normal * vn2 + self.mass_tangential * vt * vt);
             e -= self.props.wet_weight() * self.l0 * self.pos[i].z;
+            let seabed = self.props.seabed_stiffness * self.props.diameter * self.l0;
+            e += seabed * smooth_penetration_energy(self.pos[i].z - self.seabed_depth);
         }
         for j in 0..n {
             let strain = (self.pos[j + 1] - self.pos[j]).norm() / self.l0 - 1.0;
@@ -430,7 +432,7 @@ impl Cable {
                 return Ok(r);
             }
         }
-        self.relax(flow, t, tolerance, 50_000_000)
+        self.relax(flow, t, tolerance, 5_000_000)
     }
 
     /// Newton's method for the static shape (see [`Cable::solve_static`]); the residual reached,
@@ -561,6 +563,39 @@ fn smooth_penetration(p: f64) -> f64 {
     } else {
         SEABED_SMOOTHING * x.exp().ln_1p()
     }
+}
+
+/// ∫ smooth_penetration dp from −∞ to p: δ²·(−Li₂(−e^(p/δ))), by its alternating series for
+/// p ≤ 0 and the inversion −Li₂(−e^x) = x²/2 + π²/6 + Li₂(−e^(−x)) above.
+fn smooth_penetration_energy(p: f64) -> f64 {
+    let x = p / SEABED_SMOOTHING;
+    let neg_li2_neg_exp = |x: f64| -> f64 {
+        // −Li₂(−y) = Σ (−1)^(k+1) y^k / k² for 0 < y ≤ 1.
+        let y = x.exp();
+        let mut sum = 0.0;
+        let mut term = y;
+        for k in 1..200 {
+            let kf = k as f64;
+            sum += if k % 2 == 1 {
+                term / (kf * kf)
+            } else {
+                -term / (kf * kf)
+            };
+            term *= y;
+            if term < 1e-17 {
+                break;
+            }
+        }
+        sum
+    };
+    let value = if x < -40.0 {
+        0.0
+    } else if x <= 0.0 {
+        neg_li2_neg_exp(x)
+    } else {
+        0.5 * x * x + PI * PI / 6.0 - neg_li2_neg_exp(-x)
+    };
+    SEABED_SMOOTHING * SEABED_SMOOTHING * value
 }
 
 /// Solves the block-tridiagonal system with diagonal `diag`, super-diagonal `upper` and
