@@ -64,11 +64,32 @@ def short(description, limit=90):
     return text if len(text) <= limit else text[: limit - 3] + "..."
 
 
+def plot_cable(ax, result, variables):
+    """The cable's shape in the vertical x-depth plane at the start and at the end."""
+    points = sorted(
+        (int(name.rsplit("_", 1)[1]) for name in variables if re.fullmatch(r"cable_x_\d+", name))
+    )
+    for row, style, when in ((0, "--", "start"), (-1, "-", "end")):
+        x = [result[f"cable_x_{k}"][row] for k in points]
+        depth = [result[f"cable_depth_{k}"][row] for k in points]
+        ax.plot(x, depth, style, marker="o", markersize=3, label=f"{when} (t = {result['time'][row]:g} s)")
+    ax.invert_yaxis()
+    ax.set_xlabel("x downstream of the anchor [m]")
+    ax.set_ylabel("depth [m]")
+    ax.set_title("Cable shape, every tenth of its length (depth axis points down)", fontsize=9)
+    ax.legend(fontsize=8)
+    ax.grid(True, alpha=0.3)
+
+
 def plot(result, model_description, variables, path):
     names = [n for n in PANELS if n in variables]
     names += [n for n in variables if n not in names and any(key in n for key in LATER_PANELS)]
-    fig, axes = plt.subplots(len(names), 1, sharex=True, figsize=(9, 2.3 * len(names)), squeeze=False)
+    cable = "cable_x_0" in variables
+    rows = len(names) + (1 if cable else 0)
+    fig, axes = plt.subplots(rows, 1, figsize=(9, 2.3 * rows), squeeze=False)
     time_min = result["time"] / 60.0
+    for ax in axes[1 : len(names), 0]:
+        ax.sharex(axes[0, 0])
     for ax, name in zip(axes[:, 0], names):
         label, factor, offset = display(model_description, variables[name])
         values = result[name] * factor + offset
@@ -87,7 +108,9 @@ def plot(result, model_description, variables, path):
             ax.invert_yaxis()
             title += " (axis points down)"
         ax.set_title(title, fontsize=9)
-    axes[-1, 0].set_xlabel("time [min]")
+    axes[len(names) - 1, 0].set_xlabel("time [min]")
+    if cable:
+        plot_cable(axes[-1, 0], result, variables)
     fig.suptitle(model_description.modelName)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
