@@ -91,3 +91,36 @@ def test_logger_receives_instance_name_for_every_error(new_slave, vr):
             slave.getReal([UNKNOWN_VR])
     errors = [r.instance for r in LOG[before:] if r.status == fmi2Error]
     assert "first" in errors and "second" in errors, LOG[before:]
+
+
+@pytest.mark.parametrize("step", [0.0, -1.0, math.nan, math.inf])
+def test_bad_communication_step_refused(new_slave, vr, log_categories, step):
+    slave = started(new_slave, vr, "bad_step")
+    before = slave.getReal([vr["depth"], vr["x"]])
+    expect_error(lambda: slave.doStep(1.0, step), "bad_step", log_categories)
+    assert slave.getReal([vr["depth"], vr["x"]]) == before
+
+
+def test_communication_point_must_match_the_instance_time(new_slave, vr, log_categories):
+    slave = started(new_slave, vr, "wrong_time")
+    expect_error(lambda: slave.doStep(5.0, 1.0), "wrong_time", log_categories)
+    # The rejected call changed nothing: stepping on from t = 1 s still works.
+    slave.doStep(1.0, 1.0)
+
+
+def test_capabilities_declared_false_are_errors_with_a_reason(new_slave, vr, log_categories):
+    slave = started(new_slave, vr, "capabilities")
+    for call in (
+        lambda: slave.getDirectionalDerivative([vr["depth"]], [vr["flow_speed"]], [1.0]),
+        lambda: slave.setRealInputDerivatives([vr["flow_speed"]], [1], [0.1]),
+        lambda: slave.getRealOutputDerivatives([vr["depth"]], [1]),
+    ):
+        before = len(LOG)
+        expect_error(call, "capabilities", log_categories)
+        assert any("false" in r.message or "0" in r.message for r in LOG[before:])
+
+
+def test_unknown_log_category_refused(new_slave, log_categories):
+    slave = new_slave("categories")
+    expect_error(lambda: slave.setDebugLogging(True, ["noSuchCategory"]), "categories", log_categories)
+    slave.setDebugLogging(True, ["logCalls"])
