@@ -127,12 +127,11 @@ impl Simulation {
             rate: Vector3::zeros(),
         };
         let top = body.position + body.attitude * CABLE_ATTACHMENT;
-        let nodes = straight_line(&anchor, &top, parameters.cable_segments);
-        let cable = Cable::new(
-            CableProperties::baseline(parameters.cable_length),
-            &nodes,
-            parameters.seabed_depth,
-        );
+        let props = CableProperties::baseline(parameters.cable_length);
+        let n = parameters.cable_segments;
+        let nodes = Cable::catenary_shape(&props, &anchor, &top, n)
+            .unwrap_or_else(|| straight_line(&anchor, &top, n));
+        let cable = Cable::new(props, &nodes, parameters.seabed_depth);
         let mut sim = Simulation {
             flow: Flow {
                 speed: inputs.flow_speed,
@@ -167,18 +166,6 @@ impl Simulation {
 
     pub fn time(&self) -> f64 {
         self.time
-    }
-
-    pub fn inputs(&self) -> &Inputs {
-        &self.inputs
-    }
-
-    pub fn mass(&self) -> &MassProperties {
-        &self.mass
-    }
-
-    pub fn hull(&self) -> &Hull {
-        &self.hull
     }
 
     pub fn body(&self) -> BodyState {

@@ -90,20 +90,7 @@ fn top_tension_converges_with_segments() {
 #[test]
 fn moored_equilibrium_converges_with_segments() {
     let run = |n: usize| -> (f64, f64, f64) {
-        let p = Parameters {
-            initial_depth: 75.0,
-            solver_step: 0.02,
-            cable_segments: n,
-            cable_length: 607.0,
-            seabed_depth: SEABED,
-            start_at_equilibrium: true,
-        };
-        let i = Inputs {
-            flow_speed: 1.6,
-            fill_fore: 0.5,
-            fill_aft: 0.5,
-        };
-        let (sim, warning) = Simulation::new(p, i, 0.0).unwrap();
+        let (sim, warning) = Simulation::new(parameters(n, true), baseline_inputs(), 0.0).unwrap();
         assert!(warning.is_none(), "{warning:?}");
         let o = sim.outputs();
         (o.depth, o.x, o.cable_tension_top)
@@ -195,21 +182,30 @@ fn cable_energy_decays_and_never_grows() {
     assert!(last < 0.2 * start, "no decay: {start} → {last}");
 }
 
-fn baseline(n: usize, equilibrium: bool) -> Simulation {
-    let p = Parameters {
+fn parameters(n: usize, equilibrium: bool) -> Parameters {
+    Parameters {
         initial_depth: 75.0,
         solver_step: 0.02,
         cable_segments: n,
         cable_length: 607.0,
         seabed_depth: SEABED,
         start_at_equilibrium: equilibrium,
-    };
-    let i = Inputs {
+    }
+}
+
+/// The seed's baseline: 1.6 m/s, both chambers half full.
+fn baseline_inputs() -> Inputs {
+    Inputs {
         flow_speed: 1.6,
         fill_fore: 0.5,
         fill_aft: 0.5,
-    };
-    Simulation::new(p, i, 0.0).unwrap().0
+    }
+}
+
+fn baseline(n: usize, equilibrium: bool) -> Simulation {
+    Simulation::new(parameters(n, equilibrium), baseline_inputs(), 0.0)
+        .unwrap()
+        .0
 }
 
 #[test]

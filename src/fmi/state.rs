@@ -70,16 +70,6 @@ const fn mask(states: &[State]) -> u16 {
     m
 }
 
-const ANY_BUT_FATAL: u16 = mask(&[
-    Instantiated,
-    InitializationMode,
-    StepComplete,
-    StepInProgress,
-    StepFailed,
-    StepCanceled,
-    Terminated,
-    Error,
-]);
 const ALIVE: u16 = mask(&[
     Instantiated,
     InitializationMode,
@@ -89,6 +79,7 @@ const ALIVE: u16 = mask(&[
     Terminated,
     Error,
 ]);
+const ANY_BUT_FATAL: u16 = ALIVE | StepInProgress.bit();
 const READABLE: u16 = mask(&[
     InitializationMode,
     StepComplete,

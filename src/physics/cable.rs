@@ -97,6 +97,8 @@ pub struct Cable {
     vel: Vec<Vector3<f64>>,
     /// Per-node force scratch, kept to avoid allocation.
     force: Vec<Vector3<f64>>,
+    /// Node tangents of the last force evaluation, kept for the mass split of the update.
+    tangent: Vec<Vector3<f64>>,
     /// Segment tensions of the last force evaluation [N].
     tension: Vec<f64>,
     /// Longest stable sub-step [s].
@@ -134,6 +136,7 @@ impl Cable {
             pos: nodes.to_vec(),
             vel: vec![Vector3::zeros(); n + 1],
             force: vec![Vector3::zeros(); n + 1],
+            tangent: vec![Vector3::zeros(); n + 1],
             tension: vec![0.0; n],
             max_substep,
             compression_stiffness: 0.0,
@@ -151,10 +154,6 @@ impl Cable {
 
     pub fn nodes(&self) -> &[Vector3<f64>] {
         &self.pos
-    }
-
-    pub fn velocities(&self) -> &[Vector3<f64>] {
-        &self.vel
     }
 
     pub fn max_substep(&self) -> f64 {
@@ -278,6 +277,7 @@ impl Cable {
         }
         for i in 1..n {
             let tangent = (self.pos[i + 1] - self.pos[i - 1]).normalize();
+            self.tangent[i] = tangent;
             let loads = self.node_loads(&self.pos[i], &self.vel[i], &tangent, 1.0, flow, t);
             self.force[i] += loads;
         }
@@ -304,7 +304,7 @@ impl Cable {
             self.vel[n] = top_vel;
             self.evaluate(flow, time);
             for i in 1..n {
-                let tangent = (self.pos[i + 1] - self.pos[i - 1]).normalize();
+                let tangent = self.tangent[i];
                 let f = self.force[i];
                 let ft = tangent * f.dot(&tangent);
                 let mut v = self.vel[i]
