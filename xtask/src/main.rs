@@ -1,8 +1,9 @@
-//! Project tasks: `cargo xtask fmu | setup | demo | test`.
+//! Project tasks: `cargo xtask fmu | setup | demo | test | bench`.
 //!
 //! Everything that a developer or CI runs goes through here, so a fresh machine needs nothing but
 //! `cargo xtask test` (or `cargo xtask demo`).
 
+mod bench;
 mod demo;
 mod fmu;
 mod setup;
@@ -20,7 +21,8 @@ commands:
   fmu     build the release library and package target/fmu/DualRotorOCT.fmu
   setup   install libclang if needed and create the Python venv .venv
   demo    setup + fmu, then simulate the default scenario into target/demo/
-  test    setup + fmu, then cargo test --workspace and pytest python/tests";
+  test    setup + fmu, then cargo test --workspace and pytest python/tests
+  bench   real-time factors of the model and the cable's cost (release build)";
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -29,6 +31,7 @@ fn main() -> ExitCode {
         Some("setup") => setup::run(),
         Some("demo") => demo::run(),
         Some("test") => test::run(),
+        Some("bench") => bench::run(),
         Some("-h" | "--help" | "help") => {
             println!("{USAGE}");
             Ok(())

@@ -1,0 +1,73 @@
+//! Real-time factors of the model, run by `cargo xtask bench`: simulated seconds per wall-clock
+//! second for the whole model (body and cable) at several cable resolutions, the cost of the
+//! static start, and the cable's own cost per simulated second. Wall-clock figures: run on a quiet
+//! machine and compare ratios, not absolute times, between machines.
+
+use dual_rotor_oct::model::{Inputs, Parameters, Simulation};
+use dual_rotor_oct::physics::cable::{Cable, CableProperties};
+use dual_rotor_oct::physics::flow::Flow;
+use nalgebra::Vector3;
+use std::time::Instant;
+
+fn parameters(segments: usize) -> Parameters {
+    Parameters {
+        initial_depth: 75.0,
+        solver_step: 0.02,
+        cable_segments: segments,
+        cable_length: 607.0,
+        seabed_depth: 325.0,
+        start_at_equilibrium: true,
+    }
+}
+
+fn main() {
+    let inputs = Inputs {
+        flow_speed: 1.6,
+        fill_fore: 0.5,
+        fill_aft: 0.5,
+    };
+    println!("whole model, 1.6 m/s, 50/50, solver_step 0.02 s, 1 s communication steps");
+    println!(
+        "{:>9} {:>14} {:>16} {:>16}",
+        "segments", "static start", "simulated", "real-time factor"
+    );
+    for segments in [10, 20, 40] {
+        let start = Instant::now();
+        let (mut sim, _) = Simulation::new(parameters(segments), inputs.clone(), 0.0).unwrap();
+        let init = start.elapsed().as_secs_f64();
+        let span = 600.0;
+        let start = Instant::now();
+        for _ in 0..span as usize {
+            sim.advance(1.0).unwrap();
+        }
+        let wall = start.elapsed().as_secs_f64();
+        println!(
+            "{segments:>9} {:>12.3} s {:>14.0} s {:>15.0}×",
+            init,
+            span,
+            span / wall
+        );
+    }
+
+    // The cable alone, top held still: its share of a simulated second.
+    println!("\ncable alone, 20 segments, sub-cycled over 0.02 s body steps");
+    let props = CableProperties::baseline(607.0);
+    let anchor = Vector3::new(0.0, 0.0, 325.0);
+    let top = Vector3::new(500.0, 0.0, 77.0);
+    let nodes = Cable::catenary_shape(&props, &anchor, &top, 20).unwrap();
+    let mut cable = Cable::new(props, &nodes, 325.0);
+    let flow = Flow { speed: 1.6 };
+    cable.solve_static(&flow, 0.0, 1e-9).unwrap();
+    let steps = 30_000;
+    let start = Instant::now();
+    for k in 0..steps {
+        cable.advance(0.02, &top, &top, &flow, k as f64 * 0.02);
+    }
+    let per_second = start.elapsed().as_secs_f64() / (steps as f64 * 0.02);
+    println!(
+        "{:.1} µs of wall time per simulated second ({} sub-steps of {:.2} ms each)",
+        per_second * 1e6,
+        (0.02 / cable.max_substep()).ceil() as usize * 50,
+        cable.max_substep() * 1e3
+    );
+}
