@@ -17,6 +17,7 @@ fn parameters(segments: usize) -> Parameters {
         cable_length: 607.0,
         seabed_depth: 325.0,
         start_at_equilibrium: true,
+        pump_rate: 0.0,
     }
 }
 

@@ -31,6 +31,8 @@ pub struct Parameters {
     pub seabed_depth: f64,
     /// Start from the static equilibrium of the moored system rather than at `initial_depth`.
     pub start_at_equilibrium: bool,
+    /// Volume rate of each chamber's pump [m³/s]; zero fills instantly.
+    pub pump_rate: f64,
 }
 
 /// The cable attachment point on the body, body frame [m] (seed Table 1: CAP = [2.72, 0, 2]).
@@ -43,6 +45,7 @@ pub const CABLE_SEGMENTS: std::ops::RangeInclusive<usize> = 4..=200;
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Inputs {
     pub flow_speed: f64,
+    /// Commanded fill fractions; the pumps move the actual fills towards them.
     pub fill_fore: f64,
     pub fill_aft: f64,
 }
@@ -62,6 +65,9 @@ pub struct Outputs {
     pub velocity_y: f64,
     pub depth_rate: f64,
     pub net_buoyancy: f64,
+    /// Fill fractions the chambers actually hold.
+    pub fill_fore_actual: f64,
+    pub fill_aft_actual: f64,
     /// Magnitude of the cable's force on the body [N].
     pub cable_tension_top: f64,
     /// Tension of the cable's anchor segment [N].
@@ -94,6 +100,8 @@ pub struct Simulation {
     hull: Hull,
     cable: Cable,
     flow: Flow,
+    /// Actual fore and aft fill fractions.
+    fills: [f64; 2],
     mass: MassProperties,
 }
 
@@ -110,7 +118,8 @@ impl Simulation {
         validate(&parameters)?;
         let dry = DryBody::baseline();
         let tank = BallastTank::baseline();
-        let mass = MassProperties::new(&dry, &tank, inputs.fill_fore, inputs.fill_aft);
+        let fills = [inputs.fill_fore, inputs.fill_aft];
+        let mass = MassProperties::new(&dry, &tank, fills[0], fills[1]);
         let anchor = Vector3::new(0.0, 0.0, parameters.seabed_depth);
         let body = BodyState {
             position: Vector3::new(
@@ -148,6 +157,7 @@ impl Simulation {
             tank,
             hull: Hull::baseline(),
             cable,
+            fills,
             mass,
         };
         let warning = if sim.parameters.start_at_equilibrium {
@@ -205,12 +215,23 @@ impl Simulation {
 
     /// New inputs, in force from now on. The caller has checked their ranges.
     pub fn set_inputs(&mut self, inputs: Inputs) {
-        if inputs.fill_fore != self.inputs.fill_fore || inputs.fill_aft != self.inputs.fill_aft {
-            self.mass =
-                MassProperties::new(&self.dry, &self.tank, inputs.fill_fore, inputs.fill_aft);
-        }
         self.flow.speed = inputs.flow_speed;
         self.inputs = inputs;
+        if self.parameters.pump_rate <= 0.0 {
+            self.pump(0.0);
+        }
+    }
+
+    /// Moves the actual fills towards the commands over `dt` and updates the mass properties
+    /// when they changed.
+    fn pump(&mut self, dt: f64) {
+        let rate = self.parameters.pump_rate;
+        let commands = [self.inputs.fill_fore, self.inputs.fill_aft];
+        let fills = [0, 1].map(|k| self.tank.pump(self.fills[k], commands[k], rate, dt));
+        if fills != self.fills {
+            self.fills = fills;
+            self.mass = MassProperties::new(&self.dry, &self.tank, fills[0], fills[1]);
+        }
     }
 
     /// Integrates over `h` in equal sub-steps no longer than `solver_step`, ending exactly at
@@ -225,6 +246,7 @@ impl Simulation {
         let dt = h / n;
         for i in 0..n as usize {
             let t = self.time + i as f64 * dt;
+            self.pump(dt);
             let top_start = Self::attachment(&BodyState::from_vector(&self.state)).0;
             let mut x = rk4(|t, x| self.derivative(t, x), t, &self.state, dt);
             normalise_quaternion(&mut x);
@@ -319,6 +341,8 @@ impl Simulation {
             velocity_y: v.y,
             depth_rate: v.z,
             net_buoyancy: self.net_buoyancy(),
+            fill_fore_actual: self.fills[0],
+            fill_aft_actual: self.fills[1],
             cable_tension_top: self
                 .cable
                 .top_force(&top, &top_vel, &self.flow, self.time)
@@ -348,6 +372,12 @@ fn validate(p: &Parameters) -> Result<(), String> {
         return Err(format!(
             "solver_step must be positive, got {}",
             p.solver_step
+        ));
+    }
+    if !(p.pump_rate.is_finite() && p.pump_rate >= 0.0) {
+        return Err(format!(
+            "pump_rate must be finite and not negative, got {}",
+            p.pump_rate
         ));
     }
     if !CABLE_SEGMENTS.contains(&p.cable_segments) {

@@ -34,6 +34,7 @@ fn simulation(fills: (f64, f64), flow: f64, step: f64) -> Simulation {
         cable_length: 607.0,
         seabed_depth: 325.0,
         start_at_equilibrium: false,
+        pump_rate: 0.0,
     };
     let i = Inputs {
         flow_speed: flow,

@@ -190,6 +190,7 @@ fn parameters(n: usize, equilibrium: bool) -> Parameters {
         cable_length: 607.0,
         seabed_depth: SEABED,
         start_at_equilibrium: equilibrium,
+        pump_rate: 0.0,
     }
 }
 
@@ -245,4 +246,31 @@ fn hundred_segments_stay_stable_for_twenty_minutes() {
         (later.depth - o.depth).abs() < 0.5,
         "not settled: {o:?} → {later:?}"
     );
+}
+
+#[test]
+fn pump_takes_the_fore_chamber_from_half_to_full_in_435_seconds() {
+    // 10 m³ at 0.023 m³/s is 434.78 s.
+    let mut p = parameters(20, true);
+    p.pump_rate = 0.023;
+    let (mut sim, _) = Simulation::new(p, baseline_inputs(), 0.0).unwrap();
+    sim.set_inputs(Inputs {
+        fill_fore: 1.0,
+        ..baseline_inputs()
+    });
+    let step = 0.02;
+    let mut full_at = None;
+    for k in 1..=25_000 {
+        sim.advance(step).unwrap();
+        if full_at.is_none() && sim.outputs().fill_fore_actual >= 1.0 {
+            full_at = Some(k as f64 * step);
+            break;
+        }
+    }
+    let full_at = full_at.expect("never full");
+    assert!(
+        (full_at - 10.0 / 0.023).abs() <= step,
+        "full after {full_at} s"
+    );
+    assert_eq!(sim.outputs().fill_aft_actual, 0.5);
 }

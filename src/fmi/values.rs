@@ -43,6 +43,7 @@ impl Values {
             cable_length: self.get(CABLE_LENGTH),
             seabed_depth: self.get(SEABED_DEPTH),
             start_at_equilibrium: self.get(START_AT_EQUILIBRIUM) != 0.0,
+            pump_rate: self.get(PUMP_RATE),
         }
     }
 
@@ -65,6 +66,8 @@ impl Values {
         self.set(VELOCITY_Y, o.velocity_y);
         self.set(DEPTH_RATE, o.depth_rate);
         self.set(NET_BUOYANCY, o.net_buoyancy);
+        self.set(FILL_FORE_ACTUAL, o.fill_fore_actual);
+        self.set(FILL_AFT_ACTUAL, o.fill_aft_actual);
         self.set(CABLE_TENSION_TOP, o.cable_tension_top);
         self.set(CABLE_TENSION_ANCHOR, o.cable_tension_anchor);
         self.set(CABLE_ANGLE_TOP, o.cable_angle_top);
@@ -86,6 +89,7 @@ const CABLE_SEGMENTS: usize = slot(vr::CABLE_SEGMENTS);
 const CABLE_LENGTH: usize = slot(vr::CABLE_LENGTH);
 const SEABED_DEPTH: usize = slot(vr::SEABED_DEPTH);
 const START_AT_EQUILIBRIUM: usize = slot(vr::START_AT_EQUILIBRIUM);
+const PUMP_RATE: usize = slot(vr::PUMP_RATE);
 const DEPTH: usize = slot(vr::DEPTH);
 const X: usize = slot(vr::X);
 const Y: usize = slot(vr::Y);
@@ -96,6 +100,8 @@ const VELOCITY_X: usize = slot(vr::VELOCITY_X);
 const VELOCITY_Y: usize = slot(vr::VELOCITY_Y);
 const DEPTH_RATE: usize = slot(vr::DEPTH_RATE);
 const NET_BUOYANCY: usize = slot(vr::NET_BUOYANCY);
+const FILL_FORE_ACTUAL: usize = slot(vr::FILL_FORE_ACTUAL);
+const FILL_AFT_ACTUAL: usize = slot(vr::FILL_AFT_ACTUAL);
 const CABLE_TENSION_TOP: usize = slot(vr::CABLE_TENSION_TOP);
 const CABLE_TENSION_ANCHOR: usize = slot(vr::CABLE_TENSION_ANCHOR);
 const CABLE_ANGLE_TOP: usize = slot(vr::CABLE_ANGLE_TOP);

@@ -5,6 +5,9 @@
 //! 20 m³ (a 6 m section of the 2.2 m bore holds 22.8 m³ gross). The tank's middle is the body
 //! origin, so the chamber centres sit at x = ±(3/2 + 6/2) = ±4.5 m on the tank axis.
 //!
+//! Pumps fill and empty each chamber at a fixed volume rate (`pump_rate`; the FAU pump moves
+//! 0.023 m³/s, Hasankhani et al. 2021), or instantly as in the seed paper's open-loop cases.
+//!
 //! The hull displaces the same volume whatever the fill: water let into a chamber adds mass,
 //! not buoyancy. Neglected: the free surface inside a part-filled chamber (the water is a point
 //! mass at the chamber centre), sloshing, and the momentum of water entering or leaving.
@@ -30,6 +33,16 @@ impl BallastTank {
             fore_centre: Vector3::new(4.5, 0.0, 0.0),
             aft_centre: Vector3::new(-4.5, 0.0, 0.0),
         }
+    }
+
+    /// The fill fraction after pumping for `dt` from `actual` towards `command` at
+    /// `pump_rate` [m³/s per chamber]; a rate of zero fills instantly.
+    pub fn pump(&self, actual: f64, command: f64, pump_rate: f64, dt: f64) -> f64 {
+        if pump_rate <= 0.0 {
+            return command;
+        }
+        let step = pump_rate * dt / self.chamber_volume;
+        actual + (command - actual).clamp(-step, step)
     }
 
     /// Water masses [kg] and their positions for fill fractions in [0, 1].
