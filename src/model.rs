@@ -3,6 +3,7 @@
 //! Data flows one way per derivative evaluation: state → flow field → component forces →
 //! sum → derivatives. Nothing here allocates after [`Simulation::new`].
 
+use crate::physics::added_mass;
 use crate::physics::cable::{Cable, CableProperties};
 use crate::physics::constants::GRAVITY;
 use crate::physics::flow::Flow;
@@ -119,7 +120,8 @@ impl Simulation {
         let dry = DryBody::baseline();
         let tank = BallastTank::baseline();
         let fills = [inputs.fill_fore, inputs.fill_aft];
-        let mass = MassProperties::new(&dry, &tank, fills[0], fills[1]);
+        let added_mass = added_mass::hull_added_mass(&Hull::geometry());
+        let mass = MassProperties::new(&dry, &tank, fills[0], fills[1], &added_mass);
         let anchor = Vector3::new(0.0, 0.0, parameters.seabed_depth);
         let body = BodyState {
             position: Vector3::new(
@@ -230,7 +232,8 @@ impl Simulation {
         let fills = [0, 1].map(|k| self.tank.pump(self.fills[k], commands[k], rate, dt));
         if fills != self.fills {
             self.fills = fills;
-            self.mass = MassProperties::new(&self.dry, &self.tank, fills[0], fills[1]);
+            self.mass =
+                MassProperties::new(&self.dry, &self.tank, fills[0], fills[1], &self.mass.added);
         }
     }
 

@@ -140,8 +140,15 @@ fn small_pitch_oscillation_period_matches_the_hand_formula() {
     let iyy_origin =
         1.46e6 + DRY_MASS * (0.0023f64.powi(2) + 0.057f64.powi(2)) + (wf + wa) * 4.5 * 4.5;
     let iyy_cg = iyy_origin - m * (xg * xg + zg * zg);
-    let hand = 2.0 * PI * (iyy_cg / (m * G * zg)).sqrt();
-    eprintln!("pitch period: measured {measured:.3} s, hand {hand:.3} s");
+    // Added inertia in pitch by strip theory: the tank's 15 strips of ρπR² at x = −7…7 m
+    // (Σx² = 280 m²), each nacelle's 4 strips of ρπ·3² at ±0.5, ±1.5 m (Σx² = 5 m²), and the
+    // wing's elliptic section, ρπ((c/2)² − (t/2)²)²/8 per metre over 30 m.
+    let added = RHO * PI * 1.21 * 280.0
+        + 2.0 * RHO * PI * 9.0 * 5.0
+        + 30.0 * RHO * PI * (6.25f64 - 0.09).powi(2) / 8.0;
+    let hand = 2.0 * PI * ((iyy_cg + added) / (m * G * zg)).sqrt();
+    let without_added_mass = 2.0 * PI * (iyy_cg / (m * G * zg)).sqrt();
+    eprintln!("pitch period: measured {measured:.3} s, hand {hand:.3} s ({without_added_mass:.3} s without added mass)");
     assert!(
         (measured - hand).abs() < 0.01 * hand,
         "measured {measured} s, hand {hand} s"
@@ -214,11 +221,26 @@ fn free_body_in_the_current_drifts_and_floats_up() {
     // Not moored: at 50/50 the +121 kN net buoyancy lifts the body to the surface, where it
     // floats with part of the hull above water, and drag carries it along with the current.
     let mut sim = simulation((0.5, 0.5), 1.6, 0.02);
-    sim.advance(1200.0).unwrap();
+    sim.advance(900.0).unwrap();
+    // Quadratic drag damps the last of the drift and of the heave (with the wing's large heave
+    // added mass, a slow bobbing) only slowly: judge the last five minutes on average.
+    let (mut buoyancy, mut samples) = (0.0, 0.0);
+    for _ in 0..300 {
+        sim.advance(1.0).unwrap();
+        let o = sim.outputs();
+        assert!(o.depth < 3.0 && o.depth > 0.0, "{o:?}");
+        buoyancy += o.net_buoyancy;
+        samples += 1.0;
+    }
     let o = sim.outputs();
-    // Quadratic drag damps the last of the drift and of the heave slowly, hence the margins.
-    assert!((o.velocity_x - 1.6).abs() < 0.05, "{o:?}");
-    assert!(o.depth < 3.0 && o.depth > 0.0, "{o:?}");
-    assert!(o.net_buoyancy.abs() < 0.05 * 121_487.0, "{o:?}");
-    assert!(o.x > 1500.0, "{o:?}");
+    eprintln!("free body after 1200 s: {o:?}");
+    // Quadratic drag closes the gap to the current as 1/t, slower still with the surge added
+    // mass: after 20 minutes the body moves within a few per cent of the current.
+    assert!(o.velocity_x > 1.45 && o.velocity_x <= 1.6, "{o:?}");
+    assert!(
+        (buoyancy / samples).abs() < 0.05 * 121_487.0,
+        "mean net buoyancy {}",
+        buoyancy / samples
+    );
+    assert!(o.x > 1200.0, "{o:?}");
 }

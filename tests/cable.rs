@@ -215,6 +215,15 @@ fn static_start_shows_no_transient() {
     let start = sim.outputs();
     sim.advance(60.0).unwrap();
     let end = sim.outputs();
+    eprintln!(
+        "static start: depth {} → {}, pitch {} → {}, tension {} → {}",
+        start.depth,
+        end.depth,
+        start.pitch,
+        end.pitch,
+        start.cable_tension_top,
+        end.cable_tension_top
+    );
     assert!((end.depth - start.depth).abs() < 3.0, "{start:?} → {end:?}");
     assert!(
         (end.cable_tension_top - start.cable_tension_top).abs() < 0.01 * start.cable_tension_top

@@ -22,6 +22,7 @@
 //! circle of the strip's height, taken at the depth of its centre: a sufficient account of a
 //! hull that breaches, which only the unmoored body does.
 
+use super::added_mass::HullGeometry;
 use super::constants::{GRAVITY, WATER_DENSITY};
 use super::flow::Flow;
 use super::wrench::Wrench;
@@ -142,6 +143,20 @@ impl Hull {
             }
         }
         Hull { strips, ends }
+    }
+
+    /// The dimensions the added mass is computed from.
+    pub fn geometry() -> HullGeometry {
+        HullGeometry {
+            tank_length: TANK_LENGTH,
+            tank_diameter: TANK_DIAMETER,
+            nacelle_length: NACELLE_LENGTH,
+            nacelle_diameter: NACELLE_OUTER,
+            nacelle_y: NACELLE_Y,
+            wing_span: WING_SPAN,
+            wing_chord: WING_CHORD,
+            wing_thickness: WING_THICKNESS,
+        }
     }
 
     /// Displaced volume when fully submerged [m³].

@@ -35,10 +35,12 @@ pub struct MassProperties {
     pub cg: Vector3<f64>,
     /// Inertia tensor about the body origin [kg m²].
     pub inertia: Matrix3<f64>,
-    /// The 6×6 rigid-body mass matrix for ν = [v; ω] about the body origin.
+    /// The 6×6 mass matrix for ν = [v; ω] about the body origin: rigid body plus added mass.
     pub matrix: Matrix6<f64>,
     /// Its inverse, formed once per ballast change rather than per derivative evaluation.
     pub inverse: Matrix6<f64>,
+    /// The added-mass part of `matrix`.
+    pub added: Matrix6<f64>,
 }
 
 /// Inertia of a point mass `m` at `r` about the origin.
@@ -51,7 +53,13 @@ fn skew(a: &Vector3<f64>) -> Matrix3<f64> {
 }
 
 impl MassProperties {
-    pub fn new(dry: &DryBody, tank: &BallastTank, fill_fore: f64, fill_aft: f64) -> Self {
+    pub fn new(
+        dry: &DryBody,
+        tank: &BallastTank,
+        fill_fore: f64,
+        fill_aft: f64,
+        added: &Matrix6<f64>,
+    ) -> Self {
         let mut mass = dry.mass;
         let mut first_moment = dry.cg * dry.mass;
         let mut inertia = Matrix3::from_diagonal(&dry.inertia) + point_inertia(dry.mass, &dry.cg);
@@ -72,6 +80,7 @@ impl MassProperties {
             .fixed_view_mut::<3, 3>(3, 0)
             .copy_from(&(skew(&cg) * mass));
         matrix.fixed_view_mut::<3, 3>(3, 3).copy_from(&inertia);
+        matrix += added;
         let inverse = matrix
             .try_inverse()
             .expect("a rigid-body mass matrix with positive mass and inertia is invertible");
@@ -81,6 +90,7 @@ impl MassProperties {
             inertia,
             matrix,
             inverse,
+            added: *added,
         }
     }
 }
@@ -92,7 +102,13 @@ mod tests {
 
     #[test]
     fn mass_matrix_is_symmetric_positive_definite() {
-        let p = MassProperties::new(&DryBody::baseline(), &BallastTank::baseline(), 0.75, 0.25);
+        let p = MassProperties::new(
+            &DryBody::baseline(),
+            &BallastTank::baseline(),
+            0.75,
+            0.25,
+            &Matrix6::zeros(),
+        );
         assert!((p.matrix - p.matrix.transpose()).norm() < 1e-9);
         assert!(p.matrix.cholesky().is_some());
         assert!((p.matrix * p.inverse - Matrix6::identity()).norm() < 1e-9);
@@ -102,7 +118,7 @@ mod tests {
     fn water_moves_the_cg_towards_the_fuller_chamber() {
         let dry = DryBody::baseline();
         let tank = BallastTank::baseline();
-        let p = MassProperties::new(&dry, &tank, 1.0, 0.0);
+        let p = MassProperties::new(&dry, &tank, 1.0, 0.0, &Matrix6::zeros());
         // 20 600 kg at x = +4.5 m against 218 680 kg at x = −0.0023 m.
         let water = WATER_DENSITY * 20.0;
         let expected_x = (dry.mass * -0.0023 + water * 4.5) / (dry.mass + water);

@@ -13,6 +13,7 @@
 //!   down, yaw positive nose to starboard.
 //! Forces and moments are resolved in B, moments about the B origin.
 
+pub mod added_mass;
 pub mod cable;
 pub mod catenary;
 pub mod constants;
