@@ -22,6 +22,7 @@ pub mod frames;
 pub mod hull;
 pub mod integrator;
 pub mod mass;
+pub mod polar;
 pub mod rigid_body;
 pub mod tank;
 pub mod wrench;

@@ -82,3 +82,40 @@ pub fn derivative(s: &BodyState, mass: &MassProperties, load: &Wrench) -> BodyVe
     dx.fixed_rows_mut::<6>(7).copy_from(&acc);
     dx
 }
+
+/// A rotor spinning about a body-fixed axis.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Spin {
+    /// Unit spin axis, body frame.
+    pub axis: Vector3<f64>,
+    /// Polar moment of inertia about the axis [kg m²] (seed Table 1: 1.87e5 each).
+    pub inertia: f64,
+    /// Spin rate about the axis relative to the body [rad/s].
+    pub speed: f64,
+}
+
+/// Gyroscopic moment of any number of spinning rotors on the body turning at `rate`: the
+/// seed slides' F_G = I_x^r [ω_x^r, 0, 0] × [ω_x, ω_y, ω_z], summed, i.e. h × ω with h the
+/// rotors' angular momentum relative to the body.
+pub fn gyroscopic_moment(rate: &Vector3<f64>, rotors: &[Spin]) -> Vector3<f64> {
+    let h: Vector3<f64> = rotors.iter().map(|r| r.axis * (r.inertia * r.speed)).sum();
+    h.cross(rate)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn gyroscopic_moment_follows_the_precession_law() {
+        // A rotor spinning at 1.6 rad/s about body x while the body yaws at 0.01 rad/s feels a
+        // pitch moment of I·Ω·ω_z = 1.87e5 · 1.6 · 0.01 = 2992 N m about −y (h × ω).
+        let rotor = Spin { axis: Vector3::x(), inertia: 1.87e5, speed: 1.6 };
+        let m = gyroscopic_moment(&Vector3::new(0.0, 0.0, 0.01), &[rotor]);
+        assert!((m - Vector3::new(0.0, -2992.0, 0.0)).norm() < 1e-9);
+        // Two counter-rotating rotors cancel; a rate about the spin axis gives none.
+        let counter = Spin { speed: -1.6, ..rotor };
+        assert!(gyroscopic_moment(&Vector3::new(0.1, 0.2, 0.3), &[rotor, counter]).norm() < 1e-12);
+        assert!(gyroscopic_moment(&Vector3::new(0.3, 0.0, 0.0), &[rotor]).norm() < 1e-12);
+    }
+}
