@@ -66,6 +66,10 @@ pub struct Outputs {
     pub velocity_y: f64,
     pub depth_rate: f64,
     pub net_buoyancy: f64,
+    /// Angular velocity of the body about its own x, y, z axes [rad/s].
+    pub roll_rate: f64,
+    pub pitch_rate: f64,
+    pub yaw_rate: f64,
     /// Fill fractions the chambers actually hold.
     pub fill_fore_actual: f64,
     pub fill_aft_actual: f64,
@@ -120,7 +124,8 @@ impl Simulation {
         let dry = DryBody::baseline();
         let tank = BallastTank::baseline();
         let fills = [inputs.fill_fore, inputs.fill_aft];
-        let added_mass = added_mass::hull_added_mass(&Hull::geometry());
+        let geometry = Hull::geometry();
+        let added_mass = added_mass::hull_added_mass(&geometry);
         let mass = MassProperties::new(&dry, &tank, fills[0], fills[1], &added_mass);
         let anchor = Vector3::new(0.0, 0.0, parameters.seabed_depth);
         let body = BodyState {
@@ -331,6 +336,7 @@ impl Simulation {
     pub fn outputs(&self) -> Outputs {
         let s = self.body();
         let (top, top_vel) = Self::attachment(&s);
+
         let (roll, pitch, yaw) = frames::euler_angles(&s.attitude);
         let v = s.earth_velocity();
         Outputs {
@@ -344,6 +350,9 @@ impl Simulation {
             velocity_y: v.y,
             depth_rate: v.z,
             net_buoyancy: self.net_buoyancy(),
+            roll_rate: s.rate.x,
+            pitch_rate: s.rate.y,
+            yaw_rate: s.rate.z,
             fill_fore_actual: self.fills[0],
             fill_aft_actual: self.fills[1],
             cable_tension_top: self

@@ -25,4 +25,5 @@ pub mod mass;
 pub mod polar;
 pub mod rigid_body;
 pub mod tank;
+pub mod wing;
 pub mod wrench;

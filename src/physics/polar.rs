@@ -13,8 +13,9 @@
 pub const WING_POLAR_CSV: &str = include_str!("../../data/wing_polar.csv");
 
 const HEADER: &str = "alpha_deg,cl,cd,cm";
-/// Tolerance on the end angles (deg), on the periodic end values and on uniform spacing (deg).
+/// Tolerance on the end angles and on the uniform-spacing test [deg].
 const ANGLE_TOLERANCE_DEG: f64 = 1e-9;
+/// Largest accepted difference between the coefficients at -180 and +180 deg.
 const PERIODIC_TOLERANCE: f64 = 1e-12;
 
 #[derive(Clone, Debug, PartialEq)]

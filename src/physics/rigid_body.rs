@@ -110,11 +110,18 @@ mod tests {
     fn gyroscopic_moment_follows_the_precession_law() {
         // A rotor spinning at 1.6 rad/s about body x while the body yaws at 0.01 rad/s feels a
         // pitch moment of I·Ω·ω_z = 1.87e5 · 1.6 · 0.01 = 2992 N m about −y (h × ω).
-        let rotor = Spin { axis: Vector3::x(), inertia: 1.87e5, speed: 1.6 };
+        let rotor = Spin {
+            axis: Vector3::x(),
+            inertia: 1.87e5,
+            speed: 1.6,
+        };
         let m = gyroscopic_moment(&Vector3::new(0.0, 0.0, 0.01), &[rotor]);
         assert!((m - Vector3::new(0.0, -2992.0, 0.0)).norm() < 1e-9);
         // Two counter-rotating rotors cancel; a rate about the spin axis gives none.
-        let counter = Spin { speed: -1.6, ..rotor };
+        let counter = Spin {
+            speed: -1.6,
+            ..rotor
+        };
         assert!(gyroscopic_moment(&Vector3::new(0.1, 0.2, 0.3), &[rotor, counter]).norm() < 1e-12);
         assert!(gyroscopic_moment(&Vector3::new(0.3, 0.0, 0.0), &[rotor]).norm() < 1e-12);
     }
