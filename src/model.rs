@@ -10,6 +10,7 @@ use crate::physics::flow::Flow;
 use crate::physics::frames;
 use crate::physics::hull::Hull;
 use crate::physics::integrator::rk4;
+use crate::physics::kinematics::BodyMotion;
 use crate::physics::mass::{DryBody, MassProperties};
 use crate::physics::rigid_body::{self, BodyState, BodyVector};
 use crate::physics::tank::BallastTank;
@@ -288,9 +289,14 @@ impl Simulation {
         let mut total = Wrench::at(&self.mass.cg, rot.inverse_transform_vector(&gravity_earth));
         total += self.hull.buoyancy(&s.position, &rot).0;
         if self.options.hull_drag {
-            total += self
-                .hull
-                .drag(&s.position, &rot, &s.velocity, &s.rate, &self.flow, t);
+            total += self.hull.drag(&BodyMotion {
+                position: s.position,
+                rot,
+                velocity: s.velocity,
+                rate: s.rate,
+                flow: &self.flow,
+                time: t,
+            });
         }
         if self.options.mooring {
             let (top, top_vel) = Self::attachment(s);

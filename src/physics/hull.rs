@@ -24,7 +24,7 @@
 
 use super::added_mass::HullGeometry;
 use super::constants::{GRAVITY, WATER_DENSITY};
-use super::flow::Flow;
+use super::kinematics::BodyMotion;
 use super::wrench::Wrench;
 use nalgebra::{Rotation3, Vector3};
 use serde::{Deserialize, Serialize};
@@ -180,31 +180,19 @@ impl Hull {
     }
 
     /// Quadratic drag of the water flowing past the hull, body frame.
-    #[allow(clippy::too_many_arguments)]
-    pub fn drag(
-        &self,
-        position: &Vector3<f64>,
-        rot: &Rotation3<f64>,
-        velocity: &Vector3<f64>,
-        rate: &Vector3<f64>,
-        flow: &Flow,
-        time: f64,
-    ) -> Wrench {
+    pub fn drag(&self, motion: &BodyMotion) -> Wrench {
         let half_rho = 0.5 * WATER_DENSITY;
-        let relative = |c: &Vector3<f64>| -> (Vector3<f64>, f64) {
-            let p = position + rot * c;
-            let water = rot.inverse_transform_vector(&flow.velocity(&p, time));
-            (water - velocity - rate.cross(c), p.z)
-        };
         let mut w = Wrench::default();
         for s in self.strips.iter().filter(|s| s.cross_drag_area > 0.0) {
-            let (u, depth) = relative(&s.centre);
+            let (u, at) = motion.relative_water(&s.centre);
+            let depth = at.z;
             let normal = u - s.axis * u.dot(&s.axis);
             let k = half_rho * s.cross_drag_area * submerged_fraction(depth, s.height);
             w += Wrench::at(&s.centre, normal * (k * normal.norm()));
         }
         for e in &self.ends {
-            let (u, depth) = relative(&e.centre);
+            let (u, at) = motion.relative_water(&e.centre);
+            let depth = at.z;
             let ua = u.dot(&e.axis);
             let k = half_rho * e.axial_drag_area * submerged_fraction(depth, e.height);
             w += Wrench::at(&e.centre, e.axis * (k * ua * ua.abs()));
@@ -254,6 +242,7 @@ pub fn submerged_fraction(depth: f64, height: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::physics::flow::Flow;
 
     #[test]
     fn submerged_fraction_is_monotonic_and_half_at_the_centre() {
@@ -294,14 +283,14 @@ mod tests {
         let rot =
             crate::physics::frames::body_to_earth(&crate::physics::frames::attitude(0.0, 0.0, 0.0));
         let still = Flow { speed: 0.0 };
-        let up = hull.drag(
-            &Vector3::new(0.0, 0.0, 80.0),
-            &rot,
-            &Vector3::new(0.0, 0.0, -1.0),
-            &Vector3::zeros(),
-            &still,
-            0.0,
-        );
+        let up = hull.drag(&BodyMotion {
+            position: Vector3::new(0.0, 0.0, 80.0),
+            rot,
+            velocity: Vector3::new(0.0, 0.0, -1.0),
+            rate: Vector3::zeros(),
+            flow: &still,
+            time: 0.0,
+        });
         let expected = 0.5 * WATER_DENSITY * (2.2 * 15.0 + 2.0 * 6.0 * 4.0);
         assert!((up.force.z - expected).abs() < 1e-6 * expected);
         assert!(up.force.x.abs() < 1e-9 && up.moment.norm() < 1e-6);

@@ -21,6 +21,7 @@ pub mod flow;
 pub mod frames;
 pub mod hull;
 pub mod integrator;
+pub mod kinematics;
 pub mod mass;
 pub mod polar;
 pub mod rigid_body;

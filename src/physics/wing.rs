@@ -12,11 +12,11 @@
 //! Near the surface each strip's loads scale with its submerged fraction, as the hull's do.
 
 use super::constants::WATER_DENSITY;
-use super::flow::Flow;
 use super::hull::submerged_fraction;
+use super::kinematics::BodyMotion;
 use super::polar::Polar;
 use super::wrench::Wrench;
-use nalgebra::{Rotation3, Vector3};
+use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 /// Static pitch of the chord line to body x (seed §3: +4°, near the section's best lift).
@@ -75,23 +75,12 @@ impl Wing {
         }
     }
 
-    /// Loads on the wing, body frame about the origin, for the body at `position` (earth) with
-    /// attitude `rot` moving at `velocity`, `rate` (body frame).
-    pub fn loads(
-        &self,
-        position: &Vector3<f64>,
-        rot: &Rotation3<f64>,
-        velocity: &Vector3<f64>,
-        rate: &Vector3<f64>,
-        flow: &Flow,
-        time: f64,
-    ) -> WingLoads {
+    /// Loads on the wing, body frame about the origin.
+    pub fn loads(&self, motion: &BodyMotion) -> WingLoads {
         let area = self.chord * self.span;
         let mut out = WingLoads::default();
         for p in &self.points {
-            let at = position + rot * p;
-            let water = rot.inverse_transform_vector(&flow.velocity(&at, time));
-            let u = water - velocity - rate.cross(p);
+            let (u, at) = motion.relative_water(p);
             // In the section's plane (x–z of the body): the spanwise component does not count.
             let (ux, uz) = (u.x, u.z);
             let speed2 = ux * ux + uz * uz;
@@ -121,7 +110,21 @@ impl Wing {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::physics::flow::Flow;
     use crate::physics::frames;
+    use nalgebra::Rotation3;
+
+    /// The wing on a body at rest at 75 m with attitude `rot` and angular rate `rate`.
+    fn at_rest(rot: Rotation3<f64>, rate: Vector3<f64>, flow: &Flow) -> WingLoads {
+        wing().loads(&BodyMotion {
+            position: Vector3::new(0.0, 0.0, 75.0),
+            rot,
+            velocity: Vector3::zeros(),
+            rate,
+            flow,
+            time: 0.0,
+        })
+    }
 
     fn wing() -> Wing {
         Wing::new(Polar::wing().unwrap(), 1.1, 15.0, 5.0, 0.6)
@@ -131,14 +134,7 @@ mod tests {
     fn level_wing_in_the_current_sees_its_static_pitch_and_lifts() {
         let rot = frames::body_to_earth(&frames::attitude(0.0, 0.0, 0.0));
         let flow = Flow { speed: 1.6 };
-        let l = wing().loads(
-            &Vector3::new(0.0, 0.0, 75.0),
-            &rot,
-            &Vector3::zeros(),
-            &Vector3::zeros(),
-            &flow,
-            0.0,
-        );
+        let l = at_rest(rot, Vector3::zeros(), &flow);
         assert!((l.angle_of_attack - WING_PITCH).abs() < 1e-12);
         // Lift up (−z in the level body), drag aft (−x: the water flows towards the tail).
         let (cl, cd, _) = Polar::wing().unwrap().coefficients(WING_PITCH);
@@ -153,28 +149,14 @@ mod tests {
         let flow = Flow { speed: 1.6 };
         let at = |pitch: f64| {
             let rot = frames::body_to_earth(&frames::attitude(0.0, pitch, 0.0));
-            wing().loads(
-                &Vector3::new(0.0, 0.0, 75.0),
-                &rot,
-                &Vector3::zeros(),
-                &Vector3::zeros(),
-                &flow,
-                0.0,
-            )
+            at_rest(rot, Vector3::zeros(), &flow)
         };
         let up = at(5f64.to_radians());
         assert!((up.angle_of_attack - (WING_PITCH + 5f64.to_radians())).abs() < 1e-9);
         assert!(up.lift > at(0.0).lift);
         // Rolling rate: the descending starboard strips see more incidence than the port ones.
         let rot = frames::body_to_earth(&frames::attitude(0.0, 0.0, 0.0));
-        let rolling = wing().loads(
-            &Vector3::new(0.0, 0.0, 75.0),
-            &rot,
-            &Vector3::zeros(),
-            &Vector3::new(0.05, 0.0, 0.0),
-            &flow,
-            0.0,
-        );
+        let rolling = at_rest(rot, Vector3::new(0.05, 0.0, 0.0), &flow);
         // Roll damping: the moment opposes the roll rate.
         assert!(rolling.wrench.moment.x < 0.0, "{:?}", rolling.wrench);
     }
