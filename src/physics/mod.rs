@@ -14,6 +14,7 @@
 //! Forces and moments are resolved in B, moments about the B origin.
 
 pub mod added_mass;
+pub mod bem;
 pub mod cable;
 pub mod catenary;
 pub mod constants;
@@ -25,6 +26,7 @@ pub mod kinematics;
 pub mod mass;
 pub mod polar;
 pub mod rigid_body;
+pub mod rotor_blade;
 pub mod tank;
 pub mod wing;
 pub mod wrench;

@@ -1,0 +1,24 @@
+//! The FAU 20 m rotor's steady Cp(λ) and Ct(λ) from the FMU's own BEM at 1.6 m/s, as CSV, for
+//! `python/tests/test_bem_independent.py` to check against an independent solution.
+//!
+//! Columns: tsr,cp,ct,thrust_n,torque_nm; λ = 2…16; 3 blades, 30 elements, pitch 0, ρ 1030.
+
+use dual_rotor_oct::physics::bem::{steady_rotor, RotorGeometry};
+use dual_rotor_oct::physics::constants::WATER_DENSITY;
+use dual_rotor_oct::physics::rotor_blade::{fau_20m_blade, HUB_RADIUS, TIP_RADIUS};
+
+fn main() {
+    let blade = fau_20m_blade(30).expect("the shipped blade parses");
+    let geometry = RotorGeometry {
+        blades: 3,
+        hub: HUB_RADIUS,
+        tip: TIP_RADIUS,
+    };
+    let speed = 1.6;
+    println!("tsr,cp,ct,thrust_n,torque_nm");
+    for tsr in 2..=16 {
+        let omega = tsr as f64 * speed / TIP_RADIUS;
+        let l = steady_rotor(&blade, &geometry, WATER_DENSITY, speed, omega, 0.0);
+        println!("{tsr},{},{},{},{}", l.cp, l.ct, l.thrust, l.torque);
+    }
+}

@@ -1,0 +1,230 @@
+//! The FAU 20 m rotor blade (REFERENCE.md §2: the single-rotor FAU model's
+//! `rotor_data_for_20m_fx83_varSp_varPi_P2F_GS.mat`, 25 stations of the FX 83-W family with
+//! 3-D-corrected polars over ±180°), shipped in `data/` and compiled into the binary, and its
+//! division into blade elements.
+//!
+//! Elements are the midpoints of equal-width annuli between hub and tip. An element's chord and
+//! pretwist interpolate the station table linearly in radius; its polar blends the two
+//! neighbouring stations' tables linearly in radius. Each element's blended table is resampled
+//! once, at construction, onto a uniform grid so that a lookup in the solver is a direct index.
+
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+pub const BLADE_CSV: &str = include_str!("../../data/fau_20m_rotor_blade.csv");
+pub const POLARS_CSV: &str = include_str!("../../data/fau_20m_rotor_polars.csv");
+
+/// Hub and tip radius of the FAU rotor [m] (REFERENCE.md §2).
+pub const HUB_RADIUS: f64 = 1.5;
+pub const TIP_RADIUS: f64 = 10.0;
+/// Grid of the resampled element polars [deg]: fine enough that linear interpolation on it
+/// reproduces the stations' own linear interpolation to well under 0.1 % in the attached range.
+const GRID_STEP_DEG: f64 = 0.25;
+
+#[derive(Clone, Debug, PartialEq)]
+struct Station {
+    radius: f64,
+    chord: f64,
+    twist: f64,
+}
+
+/// A station's polar: angles [rad] increasing, with lift and drag coefficients.
+#[derive(Clone, Debug, PartialEq)]
+struct StationPolar {
+    alpha: Vec<f64>,
+    cl: Vec<f64>,
+    cd: Vec<f64>,
+}
+
+impl StationPolar {
+    fn at(&self, alpha: f64) -> (f64, f64) {
+        let i = match self.alpha.binary_search_by(|a| a.total_cmp(&alpha)) {
+            Ok(i) => return (self.cl[i], self.cd[i]),
+            Err(i) => i.clamp(1, self.alpha.len() - 1),
+        };
+        let t = (alpha - self.alpha[i - 1]) / (self.alpha[i] - self.alpha[i - 1]);
+        (
+            self.cl[i - 1] + t * (self.cl[i] - self.cl[i - 1]),
+            self.cd[i - 1] + t * (self.cd[i] - self.cd[i - 1]),
+        )
+    }
+}
+
+/// One blade element with its own polar on a uniform grid.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BladeElement {
+    /// Radius of the element's midpoint and its width [m].
+    pub radius: f64,
+    pub width: f64,
+    pub chord: f64,
+    /// Pretwist [rad], positive turning the leading edge into the inflow.
+    pub twist: f64,
+    cl: Vec<f64>,
+    cd: Vec<f64>,
+}
+
+impl BladeElement {
+    /// Lift and drag coefficients at angle of attack `alpha` [rad], any value (wrapped).
+    #[inline]
+    pub fn coefficients(&self, alpha: f64) -> (f64, f64) {
+        let wrapped = (alpha + PI).rem_euclid(2.0 * PI) - PI;
+        let x = (wrapped.to_degrees() + 180.0) / GRID_STEP_DEG;
+        let i = (x.floor() as usize).min(self.cl.len() - 2);
+        let t = x - i as f64;
+        (
+            self.cl[i] + t * (self.cl[i + 1] - self.cl[i]),
+            self.cd[i] + t * (self.cd[i + 1] - self.cd[i]),
+        )
+    }
+}
+
+fn data_lines(text: &str) -> impl Iterator<Item = (usize, Vec<&str>)> {
+    text.lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty() && !l.starts_with('#'))
+        .skip(1)
+        .map(|(n, l)| (n + 1, l.split(',').map(str::trim).collect()))
+}
+
+fn number(field: &str, line: usize) -> Result<f64, String> {
+    field
+        .parse::<f64>()
+        .ok()
+        .filter(|v| v.is_finite())
+        .ok_or_else(|| format!("line {line}: {field:?} is not a finite number"))
+}
+
+fn stations(text: &str) -> Result<Vec<Station>, String> {
+    let mut out = Vec::new();
+    for (line, f) in data_lines(text) {
+        if f.len() != 5 {
+            return Err(format!("blade table line {line}: expected 5 fields"));
+        }
+        out.push(Station {
+            radius: number(f[1], line)?,
+            chord: number(f[2], line)?,
+            twist: number(f[3], line)?.to_radians(),
+        });
+    }
+    if out.len() < 2 || out.windows(2).any(|w| w[1].radius <= w[0].radius) {
+        return Err("blade table: radii must increase over at least two stations".into());
+    }
+    Ok(out)
+}
+
+fn polars(text: &str, count: usize) -> Result<Vec<StationPolar>, String> {
+    let mut out: Vec<StationPolar> = (0..count)
+        .map(|_| StationPolar {
+            alpha: Vec::new(),
+            cl: Vec::new(),
+            cd: Vec::new(),
+        })
+        .collect();
+    for (line, f) in data_lines(text) {
+        if f.len() != 4 {
+            return Err(format!("polar table line {line}: expected 4 fields"));
+        }
+        let station = number(f[0], line)? as usize;
+        let p = out
+            .get_mut(station.wrapping_sub(1))
+            .ok_or_else(|| format!("polar table line {line}: no station {station}"))?;
+        p.alpha.push(number(f[1], line)?.to_radians());
+        p.cl.push(number(f[2], line)?);
+        p.cd.push(number(f[3], line)?);
+    }
+    for (i, p) in out.iter().enumerate() {
+        let covers = p.alpha.first().is_some_and(|a| *a <= -PI + 1e-9)
+            && p.alpha.last().is_some_and(|a| *a >= PI - 1e-9);
+        if !covers || p.alpha.windows(2).any(|w| w[1] <= w[0]) {
+            return Err(format!(
+                "polar of station {}: angles must increase over −180…180°",
+                i + 1
+            ));
+        }
+    }
+    Ok(out)
+}
+
+/// The blade cut into `count` elements.
+pub fn fau_20m_blade(count: usize) -> Result<Vec<BladeElement>, String> {
+    if count == 0 {
+        return Err("a blade needs at least one element".into());
+    }
+    let st = stations(BLADE_CSV)?;
+    let pol = polars(POLARS_CSV, st.len())?;
+    let width = (TIP_RADIUS - HUB_RADIUS) / count as f64;
+    let grid = (360.0 / GRID_STEP_DEG).round() as usize + 1;
+    Ok((0..count)
+        .map(|k| {
+            let r = HUB_RADIUS + (k as f64 + 0.5) * width;
+            // Neighbouring stations and the weight of the outer one, clamped at the ends.
+            let j = st.partition_point(|s| s.radius < r).clamp(1, st.len() - 1);
+            let w = ((r - st[j - 1].radius) / (st[j].radius - st[j - 1].radius)).clamp(0.0, 1.0);
+            let lerp = |a: f64, b: f64| a + w * (b - a);
+            let (mut cl, mut cd) = (Vec::with_capacity(grid), Vec::with_capacity(grid));
+            for g in 0..grid {
+                let alpha = (-180.0 + g as f64 * GRID_STEP_DEG).to_radians();
+                let (l0, d0) = pol[j - 1].at(alpha);
+                let (l1, d1) = pol[j].at(alpha);
+                cl.push(lerp(l0, l1));
+                cd.push(lerp(d0, d1));
+            }
+            BladeElement {
+                radius: r,
+                width,
+                chord: lerp(st[j - 1].chord, st[j].chord),
+                twist: lerp(st[j - 1].twist, st[j].twist),
+                cl,
+                cd,
+            }
+        })
+        .collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shipped_blade_parses_and_interpolates_its_stations() {
+        let blade = fau_20m_blade(15).unwrap();
+        assert_eq!(blade.len(), 15);
+        let total: f64 = blade.iter().map(|e| e.width).sum();
+        assert!((total - 8.5).abs() < 1e-12);
+        // Chord falls from root to tip (station 4: 1.645 m, station 25: 0.246 m).
+        assert!(blade[0].chord > 1.4 && blade[14].chord < 0.3);
+        // Station 13 sits at r = 5.75 m exactly: an element there takes its values.
+        let one = fau_20m_blade(1).unwrap();
+        assert!((one[0].radius - 5.75).abs() < 1e-12);
+        assert!((one[0].chord - 0.58334494).abs() < 1e-9);
+        assert!((one[0].twist - 4.7987218f64.to_radians()).abs() < 1e-12);
+    }
+
+    #[test]
+    fn element_polar_reproduces_its_station_at_table_points() {
+        let one = fau_20m_blade(1).unwrap();
+        let st = stations(BLADE_CSV).unwrap();
+        let pol = polars(POLARS_CSV, st.len()).unwrap();
+        // Station 13 at 4°: the grid point reproduces the station's own interpolation.
+        let (cl, cd) = one[0].coefficients(4f64.to_radians());
+        let (cl13, cd13) = pol[12].at(4f64.to_radians());
+        assert!((cl - cl13).abs() < 1e-12 && (cd - cd13).abs() < 1e-12);
+        // Wrapping: 360° further is the same angle.
+        let (cl2, _) = one[0].coefficients(4f64.to_radians() + 2.0 * PI);
+        assert!((cl2 - cl).abs() < 1e-12);
+    }
+
+    #[test]
+    fn malformed_tables_are_refused() {
+        assert!(stations(
+            "station,radius_m,chord_m,pretwist_deg,thickness_m\n1,2,1,0,0.1\n2,1,1,0,0.1\n"
+        )
+        .is_err());
+        assert!(polars(
+            "station,alpha_deg,cl,cd\n1,-180,0,1\n1,0,1,nan\n1,180,0,1\n",
+            1
+        )
+        .is_err());
+        assert!(polars("station,alpha_deg,cl,cd\n1,-90,0,1\n1,180,0,1\n", 1).is_err());
+    }
+}
