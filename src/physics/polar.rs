@@ -18,7 +18,7 @@ const ANGLE_TOLERANCE_DEG: f64 = 1e-9;
 /// Largest accepted difference between the coefficients at -180 and +180 deg.
 const PERIODIC_TOLERANCE: f64 = 1e-12;
 
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Polar {
     /// Angles of attack [rad], strictly increasing from -pi to pi.
     alpha: Vec<f64>,
@@ -77,6 +77,7 @@ impl Polar {
             if fields.next().is_some() {
                 return Err(format!("polar line {line_no}: more than 4 values"));
             }
+            // Checked here too, so that the error can name the file's line.
             if let Some(&previous) = alpha_deg.last() {
                 if values[0] <= previous {
                     return Err(format!(
@@ -93,6 +94,40 @@ impl Polar {
 
         if !header_seen {
             return Err(format!("polar: no header `{HEADER}` found"));
+        }
+        Self::from_table(alpha_deg, cl, cd, cm)
+    }
+
+    /// A polar from its columns, angles in degrees: they must increase and cover −180…180°
+    /// exactly, and the coefficients at ±180° must agree.
+    pub fn from_table(
+        alpha_deg: Vec<f64>,
+        cl: Vec<f64>,
+        cd: Vec<f64>,
+        cm: Vec<f64>,
+    ) -> Result<Self, String> {
+        if [cl.len(), cd.len(), cm.len()]
+            .iter()
+            .any(|&l| l != alpha_deg.len())
+        {
+            return Err("polar: columns of different lengths".into());
+        }
+        if let Some(k) = alpha_deg.windows(2).position(|w| w[1] <= w[0]) {
+            return Err(format!(
+                "polar: angle {} deg in row {} does not increase (previous {} deg)",
+                alpha_deg[k + 1],
+                k + 2,
+                alpha_deg[k]
+            ));
+        }
+        if let Some(v) = alpha_deg
+            .iter()
+            .chain(&cl)
+            .chain(&cd)
+            .chain(&cm)
+            .find(|v| !v.is_finite())
+        {
+            return Err(format!("polar: non-finite value {v}"));
         }
         let n = alpha_deg.len();
         if n < 2 {

@@ -6,10 +6,11 @@
 //! Elements are the midpoints of equal-width annuli between hub and tip. An element's chord and
 //! pretwist interpolate the station table linearly in radius; its polar blends the two
 //! neighbouring stations' tables linearly in radius. Each element's blended table is resampled
-//! once, at construction, onto a uniform grid so that a lookup in the solver is a direct index.
+//! once, at construction, onto a uniform grid, so that its [`Polar`] lookup in the solver is a
+//! direct index.
 
+use super::polar::Polar;
 use serde::{Deserialize, Serialize};
-use std::f64::consts::PI;
 
 pub const BLADE_CSV: &str = include_str!("../../data/fau_20m_rotor_blade.csv");
 pub const POLARS_CSV: &str = include_str!("../../data/fau_20m_rotor_polars.csv");
@@ -28,28 +29,6 @@ struct Station {
     twist: f64,
 }
 
-/// A station's polar: angles [rad] increasing, with lift and drag coefficients.
-#[derive(Clone, Debug, PartialEq)]
-struct StationPolar {
-    alpha: Vec<f64>,
-    cl: Vec<f64>,
-    cd: Vec<f64>,
-}
-
-impl StationPolar {
-    fn at(&self, alpha: f64) -> (f64, f64) {
-        let i = match self.alpha.binary_search_by(|a| a.total_cmp(&alpha)) {
-            Ok(i) => return (self.cl[i], self.cd[i]),
-            Err(i) => i.clamp(1, self.alpha.len() - 1),
-        };
-        let t = (alpha - self.alpha[i - 1]) / (self.alpha[i] - self.alpha[i - 1]);
-        (
-            self.cl[i - 1] + t * (self.cl[i] - self.cl[i - 1]),
-            self.cd[i - 1] + t * (self.cd[i] - self.cd[i - 1]),
-        )
-    }
-}
-
 /// One blade element with its own polar on a uniform grid.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct BladeElement {
@@ -59,22 +38,15 @@ pub struct BladeElement {
     pub chord: f64,
     /// Pretwist [rad], positive turning the leading edge into the inflow.
     pub twist: f64,
-    cl: Vec<f64>,
-    cd: Vec<f64>,
+    polar: Polar,
 }
 
 impl BladeElement {
     /// Lift and drag coefficients at angle of attack `alpha` [rad], any value (wrapped).
     #[inline]
     pub fn coefficients(&self, alpha: f64) -> (f64, f64) {
-        let wrapped = (alpha + PI).rem_euclid(2.0 * PI) - PI;
-        let x = (wrapped.to_degrees() + 180.0) / GRID_STEP_DEG;
-        let i = (x.floor() as usize).min(self.cl.len() - 2);
-        let t = x - i as f64;
-        (
-            self.cl[i] + t * (self.cl[i + 1] - self.cl[i]),
-            self.cd[i] + t * (self.cd[i + 1] - self.cd[i]),
-        )
+        let (cl, cd, _) = self.polar.coefficients(alpha);
+        (cl, cd)
     }
 }
 
@@ -112,37 +84,31 @@ fn stations(text: &str) -> Result<Vec<Station>, String> {
     Ok(out)
 }
 
-fn polars(text: &str, count: usize) -> Result<Vec<StationPolar>, String> {
-    let mut out: Vec<StationPolar> = (0..count)
-        .map(|_| StationPolar {
-            alpha: Vec::new(),
-            cl: Vec::new(),
-            cd: Vec::new(),
-        })
+/// The stations' polars (no moment column: a rotor's blade moments come from its forces).
+fn polars(text: &str, count: usize) -> Result<Vec<Polar>, String> {
+    let mut columns: Vec<[Vec<f64>; 3]> = (0..count)
+        .map(|_| [Vec::new(), Vec::new(), Vec::new()])
         .collect();
     for (line, f) in data_lines(text) {
         if f.len() != 4 {
             return Err(format!("polar table line {line}: expected 4 fields"));
         }
         let station = number(f[0], line)? as usize;
-        let p = out
+        let c = columns
             .get_mut(station.wrapping_sub(1))
             .ok_or_else(|| format!("polar table line {line}: no station {station}"))?;
-        p.alpha.push(number(f[1], line)?.to_radians());
-        p.cl.push(number(f[2], line)?);
-        p.cd.push(number(f[3], line)?);
-    }
-    for (i, p) in out.iter().enumerate() {
-        let covers = p.alpha.first().is_some_and(|a| *a <= -PI + 1e-9)
-            && p.alpha.last().is_some_and(|a| *a >= PI - 1e-9);
-        if !covers || p.alpha.windows(2).any(|w| w[1] <= w[0]) {
-            return Err(format!(
-                "polar of station {}: angles must increase over −180…180°",
-                i + 1
-            ));
+        for k in 0..3 {
+            c[k].push(number(f[k + 1], line)?);
         }
     }
-    Ok(out)
+    columns
+        .into_iter()
+        .enumerate()
+        .map(|(i, [alpha, cl, cd])| {
+            let zeros = vec![0.0; alpha.len()];
+            Polar::from_table(alpha, cl, cd, zeros).map_err(|e| format!("station {}: {e}", i + 1))
+        })
+        .collect()
 }
 
 /// The blade cut into `count` elements.
@@ -154,31 +120,33 @@ pub fn fau_20m_blade(count: usize) -> Result<Vec<BladeElement>, String> {
     let pol = polars(POLARS_CSV, st.len())?;
     let width = (TIP_RADIUS - HUB_RADIUS) / count as f64;
     let grid = (360.0 / GRID_STEP_DEG).round() as usize + 1;
-    Ok((0..count)
+    (0..count)
         .map(|k| {
             let r = HUB_RADIUS + (k as f64 + 0.5) * width;
             // Neighbouring stations and the weight of the outer one, clamped at the ends.
             let j = st.partition_point(|s| s.radius < r).clamp(1, st.len() - 1);
             let w = ((r - st[j - 1].radius) / (st[j].radius - st[j - 1].radius)).clamp(0.0, 1.0);
             let lerp = |a: f64, b: f64| a + w * (b - a);
+            let angles: Vec<f64> = (0..grid)
+                .map(|g| -180.0 + g as f64 * GRID_STEP_DEG)
+                .collect();
             let (mut cl, mut cd) = (Vec::with_capacity(grid), Vec::with_capacity(grid));
-            for g in 0..grid {
-                let alpha = (-180.0 + g as f64 * GRID_STEP_DEG).to_radians();
-                let (l0, d0) = pol[j - 1].at(alpha);
-                let (l1, d1) = pol[j].at(alpha);
+            for a in &angles {
+                let (l0, d0, _) = pol[j - 1].coefficients(a.to_radians());
+                let (l1, d1, _) = pol[j].coefficients(a.to_radians());
                 cl.push(lerp(l0, l1));
                 cd.push(lerp(d0, d1));
             }
-            BladeElement {
+            let zeros = vec![0.0; grid];
+            Ok(BladeElement {
                 radius: r,
                 width,
                 chord: lerp(st[j - 1].chord, st[j].chord),
                 twist: lerp(st[j - 1].twist, st[j].twist),
-                cl,
-                cd,
-            }
+                polar: Polar::from_table(angles, cl, cd, zeros)?,
+            })
         })
-        .collect())
+        .collect()
 }
 
 #[cfg(test)]
@@ -207,10 +175,10 @@ mod tests {
         let pol = polars(POLARS_CSV, st.len()).unwrap();
         // Station 13 at 4°: the grid point reproduces the station's own interpolation.
         let (cl, cd) = one[0].coefficients(4f64.to_radians());
-        let (cl13, cd13) = pol[12].at(4f64.to_radians());
+        let (cl13, cd13, _) = pol[12].coefficients(4f64.to_radians());
         assert!((cl - cl13).abs() < 1e-12 && (cd - cd13).abs() < 1e-12);
         // Wrapping: 360° further is the same angle.
-        let (cl2, _) = one[0].coefficients(4f64.to_radians() + 2.0 * PI);
+        let (cl2, _) = one[0].coefficients(4f64.to_radians() + 2.0 * std::f64::consts::PI);
         assert!((cl2 - cl).abs() < 1e-12);
     }
 
