@@ -26,6 +26,7 @@ pub mod kinematics;
 pub mod mass;
 pub mod polar;
 pub mod rigid_body;
+pub mod rotor;
 pub mod rotor_blade;
 pub mod tank;
 pub mod wing;

@@ -169,7 +169,10 @@ fn ensure_venv() -> Result {
 /// A cheap check that the stamped venv still works (its base interpreter may have moved).
 fn imports_ok(python: &Path) -> bool {
     Command::new(python)
-        .args(["-c", "import fmpy, numpy, matplotlib, pytest, moorpy, neuralfoil, libcosimpy"])
+        .args([
+            "-c",
+            "import fmpy, numpy, matplotlib, pytest, moorpy, neuralfoil, libcosimpy",
+        ])
         .output()
         .map(|out| out.status.success())
         .unwrap_or(false)
