@@ -87,6 +87,8 @@ pub struct Cable {
     l0: f64,
     /// Internal damping coefficient BA [N s].
     ba: f64,
+    /// Wet weight per unit length [N/m], formed once for the per-node loads.
+    weight: f64,
     /// Node mass, and with normal and tangential added mass [kg].
     mass: f64,
     mass_normal: f64,
@@ -129,6 +131,7 @@ impl Cable {
         Cable {
             l0,
             ba,
+            weight: props.wet_weight(),
             mass,
             mass_normal: mass + props.ca_normal * displaced,
             mass_tangential,
@@ -229,9 +232,8 @@ impl Cable {
         let n = self.segments();
         let (below, vbelow) = (&self.pos[n - 1], &self.vel[n - 1]);
         let (tension, q) = self.segment_tension(below, top, vbelow, top_vel);
-        let tangent = (top - below).normalize();
-        let half = 0.5;
-        -q * tension + self.node_loads(top, top_vel, &tangent, half, flow, t)
+        // The top node's tangent is the top segment's direction.
+        -q * tension + self.node_loads(top, top_vel, &q, 0.5, flow, t)
     }
 
     /// Wet weight, drag and seabed spring of a node representing `share` of a segment.
@@ -247,7 +249,7 @@ impl Cable {
     ) -> Vector3<f64> {
         let l = self.l0 * share;
         let d = self.props.diameter;
-        let mut f = Vector3::new(0.0, 0.0, self.props.wet_weight() * l);
+        let mut f = Vector3::new(0.0, 0.0, self.weight * l);
         let u = flow.velocity(p, t) - v;
         let ut = tangent * u.dot(tangent);
         let un = u - ut;
@@ -333,7 +335,7 @@ impl Cable {
             let vt = v.dot(&tangent);
             let vn2 = v.norm_squared() - vt * vt;
             e += 0.5 * (self.mass_normal * vn2 + self.mass_tangential * vt * vt);
-            e -= self.props.wet_weight() * self.l0 * self.pos[i].z;
+            e -= self.weight * self.l0 * self.pos[i].z;
             let seabed = self.props.seabed_stiffness * self.props.diameter * self.l0;
             e += seabed * smooth_penetration_energy(self.pos[i].z - self.seabed_depth);
         }
@@ -361,7 +363,7 @@ impl Cable {
         let n = self.segments();
         let top = self.pos[n];
         let dt = self.max_substep;
-        let node_weight = self.props.wet_weight() * self.l0;
+        let node_weight = self.weight * self.l0;
         let mut last_kinetic = 0.0;
         for step in 0..max_steps {
             self.advance(dt, &top, &top, flow, t);
@@ -396,7 +398,7 @@ impl Cable {
         self.vel.iter_mut().for_each(|v| *v = Vector3::zeros());
         self.evaluate(flow, t);
         let n = self.segments();
-        let scale = self.props.wet_weight() * self.l0;
+        let scale = self.weight * self.l0;
         let largest = self.force[1..n]
             .iter()
             .map(|f| f.norm())
