@@ -26,7 +26,7 @@ pub struct ElementState {
 }
 
 /// Rotor geometry the element equations need.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct RotorGeometry {
     pub blades: usize,
     pub hub: f64,
@@ -188,6 +188,36 @@ pub fn solve_element(
     evaluate(e, g, vx, vy, pitch, vx.atan2(vy)).1
 }
 
+/// [`solve_element`] warm-started from a previous solution's inflow angle `guess`: a bracket
+/// of ±0.02 rad about it, inside the guess's own interval, usually holds the root when the
+/// inflow has changed little, and Brent's method then needs a few residuals instead of a
+/// full search. Without a sign change there it is the full search.
+pub fn solve_element_near(
+    e: &BladeElement,
+    g: &RotorGeometry,
+    vx: f64,
+    vy: f64,
+    pitch: f64,
+    guess: f64,
+) -> ElementState {
+    let eps = 1e-6;
+    let (lo, hi) = if guess > FRAC_PI_2 {
+        (FRAC_PI_2, PI - eps)
+    } else if guess > 0.0 {
+        (eps, FRAC_PI_2)
+    } else {
+        (-FRAC_PI_4, -eps)
+    };
+    let (a, b) = ((guess - 0.02).max(lo), (guess + 0.02).min(hi));
+    let r = |phi: f64| evaluate(e, g, vx, vy, pitch, phi).0;
+    let (fa, fb) = (r(a), r(b));
+    if a < b && fa * fb < 0.0 {
+        let phi = brent(r, a, b, fa, fb);
+        return evaluate(e, g, vx, vy, pitch, phi).1;
+    }
+    solve_element(e, g, vx, vy, pitch)
+}
+
 /// Integrated steady loads of a rotor.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SteadyLoads {
@@ -256,6 +286,20 @@ mod tests {
                     "r = {}: {element} vs {momentum}",
                     e.radius
                 );
+            }
+        }
+    }
+
+    #[test]
+    fn warm_start_finds_the_same_root() {
+        let blade = fau_20m_blade(15).unwrap();
+        let omega = 10.0 * 1.6 / TIP_RADIUS;
+        for e in &blade {
+            let cold = solve_element(e, &G, 1.6, omega * e.radius, 0.0);
+            for (v, guess) in [(1.62, cold.phi), (1.6, cold.phi + 0.3), (2.2, 0.01)] {
+                let warm = solve_element_near(e, &G, v, omega * e.radius, 0.0, guess);
+                let reference = solve_element(e, &G, v, omega * e.radius, 0.0);
+                assert!((warm.phi - reference.phi).abs() < 1e-9, "r = {}", e.radius);
             }
         }
     }

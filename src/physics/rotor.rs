@@ -1,24 +1,33 @@
-//! One rotor with its generator: blade-element loads from each element's own relative velocity,
-//! the spin degree of freedom (seed eq. 2) and the generator's torque law.
+//! One rotor with its generator: blade-element loads from each element's own relative velocity
+//! and dynamic induction, the spin degree of freedom (seed eq. 2) and the generator's torque law.
 //!
 //! Each element of each blade sees the undisturbed flow at its position minus the body's motion
 //! there minus the blade's own rotation — the seed slides' V_A/V_T split: V_x is the water's
 //! speed through the rotor plane (along the flow, −x of the body), V_y its speed across the blade
-//! against the direction of rotation. The element's induction is the quasi-steady BEM solution
-//! for those (`bem::solve_element`).
+//! against the direction of rotation — plus the induced velocity of its wake. The induced
+//! velocity is a state: Øye's filters (`dynamic_wake`) drive it towards the quasi-steady BEM
+//! solution for the element's own inflow (`bem::solve_element_near`), with Glauert's skew
+//! correction when the disc is misaligned. The loads at any instant need no iteration: they
+//! follow from the kinematics and the current induced velocity.
 //!
-//! Generator (REFERENCE.md §2, FAU `controller_v2.m`): τ = K·ω² with
+//! Generator (REFERENCE.md §2, FAU `controller_v2.m`): τ = K·ω·|ω| with
 //! K = ½ρπR⁵·Cp,max/λ*³ (Cp,max 0.55, λ* 10.14), efficiency 0.98. The FAU lag of α = 700 1/s
 //! (1.4 ms) is far below any step this model takes, so the torque follows the law at once.
-//! Seed eq. 2's −ω_y·ω_z·(I_z^r − I_y^r) vanishes for a three-bladed rotor (I_y^r = I_z^r).
+//! Seed eq. 2's −ω_y·ω_z·(I_z^r − I_y^r) vanishes for a three-bladed rotor (I_y^r = I_z^r); the
+//! body's roll acceleration is left out of the spin equation (it is the spin rate relative to
+//! the body that is integrated, and the body's roll rate stays below 1e-3 of it).
 
-use super::bem::{solve_element, RotorGeometry};
+use super::bem::{solve_element, solve_element_near, ElementState, RotorGeometry};
 use super::constants::WATER_DENSITY;
+use super::dynamic_wake::{self, WakeElement};
 use super::kinematics::BodyMotion;
+use super::rigid_body::Spin;
 use super::rotor_blade::BladeElement;
 use super::wrench::Wrench;
-use nalgebra::Vector3;
+use nalgebra::{Vector2, Vector3};
+use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
+use std::sync::Arc;
 
 /// Rotor inertia about its shaft [kg m²] (seed Table 1, each).
 pub const ROTOR_INERTIA: f64 = 1.87e5;
@@ -27,15 +36,29 @@ const CP_MAX: f64 = 0.55;
 const TSR_DESIGN: f64 = 10.14;
 pub const GENERATOR_EFFICIENCY: f64 = 0.98;
 
-pub struct Rotor<'a> {
-    pub blade: &'a [BladeElement],
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Rotor {
+    /// Constant data rebuilt from the element count, not stored in an FMU state.
+    #[serde(skip)]
+    blade: Arc<[BladeElement]>,
     pub geometry: RotorGeometry,
     /// Hub centre, body frame [m].
     pub hub: Vector3<f64>,
-    /// +1 spins about +x of the body (right-handed looking aft, from upstream), −1 the other way.
+    /// +1 spins about +x of the body (counter-clockwise seen from upstream), −1 the other way.
     pub sense: f64,
-    /// Torque-law gain K [N m s²].
+    /// Torque-law gain K [N m s²]; zero leaves the rotor free.
     pub gain: f64,
+    /// Spin rate relative to the body, in the rotor's own sense [rad/s], and blade 1's
+    /// azimuth about the spin vector from body −z (blade 1 up at zero) [rad].
+    pub speed: f64,
+    pub azimuth: f64,
+    /// Induced velocity of every element, blade-major.
+    wake: Vec<WakeElement>,
+    /// Each element's last inflow angle, the next solve's warm start [rad].
+    phi: Vec<f64>,
+    /// Room for the quasi-steady targets, so that an update allocates nothing.
+    #[serde(skip)]
+    scratch: Vec<(Vector2<f64>, f64)>,
 }
 
 /// What a rotor does at one instant.
@@ -45,9 +68,20 @@ pub struct RotorLoads {
     /// reaction (the seed's replacement of the aerodynamic by the electromechanical torque).
     pub wrench: Wrench,
     pub thrust: f64,
-    /// Aerodynamic torque driving the rotor, and the generator's braking torque [N m].
+    /// Hydrodynamic torque driving the rotor, and the generator's braking torque [N m].
     pub aero_torque: f64,
     pub generator_torque: f64,
+    /// Blade 1's out-of-plane and in-plane bending moments at the hub radius [N m].
+    pub root_flap: f64,
+    pub root_edge: f64,
+    /// Disc-averaged axial inflow without induction [m/s].
+    pub inflow: f64,
+}
+
+impl RotorLoads {
+    pub fn electrical_power(&self, speed: f64) -> f64 {
+        GENERATOR_EFFICIENCY * self.generator_torque * speed
+    }
 }
 
 /// K = ½ρπR⁵·Cp,max/λ*³: at λ* the law's torque equals the rotor's at Cp,max.
@@ -55,51 +89,218 @@ pub fn torque_gain(tip_radius: f64) -> f64 {
     0.5 * WATER_DENSITY * PI * tip_radius.powi(5) * CP_MAX / TSR_DESIGN.powi(3)
 }
 
-impl Rotor<'_> {
-    /// Loads at spin rate `speed` [rad/s, ≥ 0] and blade-1 azimuth `azimuth` [rad] (measured
-    /// about the spin vector from body −z, i.e. blade 1 up at zero).
-    pub fn loads(
-        &self,
-        motion: &BodyMotion,
-        speed: f64,
-        azimuth: f64,
-        generator: bool,
-    ) -> RotorLoads {
+/// An element's place and inflow at one instant.
+struct ElementInflow {
+    /// Body-frame point and the direction the blade moves there.
+    at: Vector3<f64>,
+    moving: Vector3<f64>,
+    /// Axial and tangential speed of the water relative to the element [m/s].
+    vx: f64,
+    vy: f64,
+    /// Cosine of the angle between the blade and the disc's downwind side.
+    cos_downwind: f64,
+}
+
+impl Rotor {
+    /// A rotor at rest with no induction.
+    pub fn new(
+        blade: Arc<[BladeElement]>,
+        geometry: RotorGeometry,
+        hub: Vector3<f64>,
+        sense: f64,
+        gain: f64,
+    ) -> Self {
+        let n = geometry.blades * blade.len();
+        Rotor {
+            blade,
+            geometry,
+            hub,
+            sense,
+            gain,
+            speed: 0.0,
+            azimuth: 0.0,
+            wake: vec![WakeElement::default(); n],
+            phi: vec![0.3; n],
+            scratch: vec![(Vector2::zeros(), 0.0); n],
+        }
+    }
+
+    /// Puts back the constant blade data after the state was read from storage.
+    pub fn attach_blade(&mut self, blade: Arc<[BladeElement]>) {
+        self.scratch = vec![(Vector2::zeros(), 0.0); self.wake.len()];
+        self.blade = blade;
+    }
+
+    pub fn spin(&self) -> Spin {
+        Spin {
+            axis: Vector3::x() * self.sense,
+            inertia: ROTOR_INERTIA,
+            speed: self.speed * self.sense,
+        }
+    }
+
+    /// Calls `f` with each element's index, data and inflow.
+    fn each_element(&self, motion: &BodyMotion, mut f: impl FnMut(usize, usize, &BladeElement, &ElementInflow)) {
         let axis = Vector3::x() * self.sense;
         let downstream = -Vector3::x();
         let b = self.geometry.blades;
-        let mut out = RotorLoads::default();
+        // The downwind side of the disc: where the water crossing the disc goes.
+        let (hub_flow, _) = motion.relative_water(&self.hub);
+        let across = Vector3::new(0.0, hub_flow.y, hub_flow.z);
+        let across = across / across.norm().max(1e-12);
         for k in 0..b {
-            let psi = azimuth + 2.0 * PI * k as f64 / b as f64;
+            let psi = self.azimuth + 2.0 * PI * k as f64 / b as f64;
             // Radial unit vector of blade k in the rotor plane (y–z of the body).
             let radial = Vector3::new(0.0, self.sense * psi.sin(), -psi.cos());
             let moving = axis.cross(&radial);
-            for e in self.blade {
+            for (i, e) in self.blade.iter().enumerate() {
                 let at = self.hub + radial * e.radius;
                 let (u, _) = motion.relative_water(&at);
-                let u = u - moving * (speed * e.radius);
-                let vx = u.dot(&downstream);
-                let vy = -u.dot(&moving);
-                if vx <= 0.0 || vy <= 0.0 {
-                    continue;
-                }
-                let s = solve_element(e, &self.geometry, vx, vy, 0.0);
-                let q = 0.5 * WATER_DENSITY * s.w2 * e.chord * e.width;
-                let force = downstream * (q * s.cn) + moving * (q * s.ct);
-                out.wrench += Wrench::at(&at, force);
-                out.thrust += q * s.cn;
-                out.aero_torque += q * s.ct * e.radius;
+                let u = u - moving * (self.speed * e.radius);
+                let inflow = ElementInflow {
+                    at,
+                    moving,
+                    vx: u.dot(&downstream),
+                    vy: -u.dot(&moving),
+                    cos_downwind: radial.dot(&across),
+                };
+                f(k, k * self.blade.len() + i, e, &inflow);
             }
         }
-        out.generator_torque = if generator {
-            self.gain * speed * speed
-        } else {
-            0.0
-        };
-        // The shaft passes the aerodynamic torque to the generator, not to the body: the body
+    }
+
+    /// The hub's misalignment with the relative flow [rad].
+    fn misalignment(&self, motion: &BodyMotion) -> f64 {
+        let (u, _) = motion.relative_water(&self.hub);
+        (u.y.hypot(u.z)).atan2((-u.x).max(0.0))
+    }
+
+    /// Quasi-steady induced velocities of every element, with each element's solution, and the
+    /// rotor's mean axial induction and inflow (weighted by annulus area).
+    fn quasi_steady(
+        &mut self,
+        motion: &BodyMotion,
+        warm: bool,
+        mut out: impl FnMut(usize, Vector2<f64>, f64),
+    ) -> (f64, f64) {
+        let (mut a_sum, mut v_sum, mut w_sum) = (0.0, 0.0, 0.0);
+        let geometry = self.geometry;
+        let mut phi = std::mem::take(&mut self.phi);
+        self.each_element(motion, |_, j, e, f| {
+            let weight = e.radius * e.width;
+            w_sum += weight;
+            v_sum += weight * f.vx;
+            if f.vx <= 0.0 || f.vy <= 0.0 {
+                out(j, Vector2::zeros(), f.cos_downwind);
+                return;
+            }
+            let s: ElementState = if warm {
+                solve_element_near(e, &geometry, f.vx, f.vy, 0.0, phi[j])
+            } else {
+                solve_element(e, &geometry, f.vx, f.vy, 0.0)
+            };
+            phi[j] = s.phi;
+            a_sum += weight * s.a;
+            out(j, Vector2::new(-s.a * f.vx, s.a_prime * f.vy), f.cos_downwind);
+        });
+        self.phi = phi;
+        (a_sum / w_sum, v_sum / w_sum)
+    }
+
+    /// Advances the induced velocities over `dt` towards the quasi-steady solution for the
+    /// present motion.
+    pub fn update_wake(&mut self, motion: &BodyMotion, dt: f64) {
+        self.apply_wake(motion, |e, w, tau1, tau2| e.advance(dt, w, tau1, tau2), true);
+    }
+
+    /// Sets the induced velocities to the quasi-steady solution for the present motion: the
+    /// wake of a rotor that has run a long time in this state.
+    pub fn settle_wake(&mut self, motion: &BodyMotion) {
+        self.apply_wake(motion, |e, w, _, _| *e = WakeElement::settled(w), false);
+    }
+
+    fn apply_wake(
+        &mut self,
+        motion: &BodyMotion,
+        mut f: impl FnMut(&mut WakeElement, Vector2<f64>, f64, f64),
+        warm: bool,
+    ) {
+        let gamma = self.misalignment(motion);
+        // The filters' time constant needs the whole disc's mean induction first.
+        let mut targets = std::mem::take(&mut self.scratch);
+        let (a_mean, v0) = self.quasi_steady(motion, warm, |j, w, cos_d| targets[j] = (w, cos_d));
+        let tau1 = dynamic_wake::tau1(a_mean, self.geometry.tip, v0);
+        let n = self.blade.len();
+        for (j, (w, cos_d)) in targets.iter().enumerate() {
+            let r = self.blade[j % n].radius / self.geometry.tip;
+            let skew = dynamic_wake::skew_factor(r, *cos_d, gamma, a_mean);
+            f(
+                &mut self.wake[j],
+                Vector2::new(w.x * skew, w.y),
+                tau1,
+                dynamic_wake::tau2(tau1, r),
+            );
+        }
+        self.scratch = targets;
+    }
+
+    /// Loads at the present spin, azimuth and induction: no iteration.
+    pub fn loads(&self, motion: &BodyMotion) -> RotorLoads {
+        let downstream = -Vector3::x();
+        let hub = self.geometry.hub;
+        let mut out = RotorLoads::default();
+        let mut weights = 0.0;
+        self.each_element(motion, |k, j, e, f| {
+            let weight = e.radius * e.width;
+            weights += weight;
+            out.inflow += weight * f.vx;
+            let w = self.wake[j].induced;
+            let (vx, vy) = (f.vx + w.x, f.vy + w.y);
+            if f.vx <= 0.0 || f.vy <= 0.0 {
+                return;
+            }
+            let phi = vx.atan2(vy);
+            let (cl, cd) = e.coefficients(phi - e.twist);
+            let (sp, cp) = phi.sin_cos();
+            let q = 0.5 * WATER_DENSITY * (vx * vx + vy * vy) * e.chord * e.width;
+            let (normal, tangential) = (q * (cl * cp + cd * sp), q * (cl * sp - cd * cp));
+            out.wrench += Wrench::at(&f.at, downstream * normal + f.moving * tangential);
+            out.thrust += normal;
+            out.aero_torque += tangential * e.radius;
+            if k == 0 {
+                out.root_flap += normal * (e.radius - hub);
+                out.root_edge += tangential * (e.radius - hub);
+            }
+        });
+        out.inflow /= weights;
+        out.generator_torque = self.gain * self.speed * self.speed.abs();
+        // The shaft passes the hydrodynamic torque to the generator, not to the body: the body
         // feels the generator's reaction instead (seed §2.2).
-        out.wrench.moment += axis * (out.generator_torque - out.aero_torque);
+        out.wrench.moment += Vector3::x() * (self.sense * (out.generator_torque - out.aero_torque));
         out
+    }
+
+    /// Advances spin and azimuth over `dt` under the hydrodynamic torque `aero_torque`, held:
+    /// the generator's torque is taken at the end of the step (implicit), which keeps the spin
+    /// stable for any step while the law's time constant is a fraction of a second.
+    pub fn advance_spin(&mut self, dt: f64, aero_torque: f64) {
+        let b = self.speed + dt * aero_torque / ROTOR_INERTIA;
+        let c = self.gain * dt / ROTOR_INERTIA;
+        // ω = b − c·ω·|ω|, solved for ω of the sign of b.
+        let root = |b: f64| {
+            if c == 0.0 {
+                b
+            } else {
+                (-1.0 + (1.0 + 4.0 * c * b).sqrt()) / (2.0 * c)
+            }
+        };
+        let next = b.signum() * root(b.abs());
+        self.azimuth = (self.azimuth + 0.5 * dt * (self.speed + next)).rem_euclid(2.0 * PI);
+        self.speed = next;
+    }
+
+    pub fn elements(&self) -> &[BladeElement] {
+        &self.blade
     }
 }
 
@@ -110,6 +311,12 @@ mod tests {
     use crate::physics::flow::Flow;
     use crate::physics::frames;
     use crate::physics::rotor_blade::{fau_20m_blade, HUB_RADIUS, TIP_RADIUS};
+
+    const G: RotorGeometry = RotorGeometry {
+        blades: 3,
+        hub: HUB_RADIUS,
+        tip: TIP_RADIUS,
+    };
 
     fn motion(flow: &Flow) -> BodyMotion<'_> {
         BodyMotion {
@@ -122,73 +329,68 @@ mod tests {
         }
     }
 
-    fn rotor(blade: &[BladeElement], sense: f64) -> Rotor<'_> {
-        Rotor {
-            blade,
-            geometry: RotorGeometry {
-                blades: 3,
-                hub: HUB_RADIUS,
-                tip: TIP_RADIUS,
-            },
-            hub: Vector3::new(4.0, 19.1, 0.0),
-            sense,
-            gain: torque_gain(TIP_RADIUS),
-        }
+    fn rotor(sense: f64, gain: f64) -> Rotor {
+        let blade: Arc<[BladeElement]> = fau_20m_blade(15).unwrap().into();
+        Rotor::new(blade, G, Vector3::new(4.0, 19.1, 0.0), sense, gain)
     }
 
     /// Spins a rotor on a body held still until its speed settles; returns the speed.
-    fn settle(blade: &[BladeElement], flow_speed: f64, generator: bool) -> f64 {
+    fn settle(flow_speed: f64, gain: f64) -> f64 {
         let flow = Flow { speed: flow_speed };
         let m = motion(&flow);
-        let r = rotor(blade, 1.0);
-        let (mut speed, mut azimuth) = (0.5 * flow_speed, 0.0);
+        let mut r = rotor(1.0, gain);
+        r.speed = 0.5 * flow_speed;
+        r.settle_wake(&m);
         let dt = 0.05;
-        for _ in 0..40_000 {
-            let l = r.loads(&m, speed, azimuth, generator);
-            speed += dt * (l.aero_torque - l.generator_torque) / ROTOR_INERTIA;
-            azimuth += dt * speed;
+        for _ in 0..8_000 {
+            r.update_wake(&m, dt);
+            let l = r.loads(&m);
+            r.advance_spin(dt, l.aero_torque);
         }
-        speed
+        r.speed
     }
 
     #[test]
-    fn aligned_rotor_matches_the_steady_bem() {
+    fn aligned_rotor_with_a_settled_wake_matches_the_steady_bem() {
         // In a uniform axial stream every blade sees the same inflow, so the sum over blades is
         // the steady BEM of the annuli.
-        let blade = fau_20m_blade(15).unwrap();
         let flow = Flow { speed: 1.6 };
         let omega = 9.0 * 1.6 / TIP_RADIUS;
-        let l = rotor(&blade, 1.0).loads(&motion(&flow), omega, 0.3, false);
-        let g = RotorGeometry {
-            blades: 3,
-            hub: HUB_RADIUS,
-            tip: TIP_RADIUS,
-        };
-        let steady = steady_rotor(&blade, &g, WATER_DENSITY, 1.6, omega, 0.0);
+        let blade = fau_20m_blade(15).unwrap();
+        let steady = steady_rotor(&blade, &G, WATER_DENSITY, 1.6, omega, 0.0);
+        let mut r = rotor(1.0, torque_gain(TIP_RADIUS));
+        r.speed = omega;
+        r.azimuth = 0.3;
+        r.settle_wake(&motion(&flow));
+        let l = r.loads(&motion(&flow));
         assert!((l.thrust - steady.thrust).abs() < 1e-9 * steady.thrust);
         assert!((l.aero_torque - steady.torque).abs() < 1e-9 * steady.torque);
+        assert!((l.inflow - 1.6).abs() < 1e-12);
         // Thrust pushes the body downstream (−x).
         assert!((l.wrench.force.x + steady.thrust).abs() < 1e-6 * steady.thrust);
         // About the shaft the body feels the generator's reaction, in the sense of the spin,
         // and counter-rotating rotors mirror each other.
-        let on = rotor(&blade, 1.0).loads(&motion(&flow), omega, 0.3, true);
-        let other = rotor(&blade, -1.0).loads(&motion(&flow), omega, 0.3, true);
-        assert!((on.wrench.moment.x - on.generator_torque).abs() < 1e-6 * on.generator_torque);
-        assert!((other.wrench.moment.x + on.wrench.moment.x).abs() < 1e-6 * on.generator_torque);
+        let mut other = rotor(-1.0, torque_gain(TIP_RADIUS));
+        other.speed = omega;
+        other.azimuth = 0.3;
+        other.settle_wake(&motion(&flow));
+        let o = other.loads(&motion(&flow));
+        assert!((l.wrench.moment.x - l.generator_torque).abs() < 1e-6 * l.generator_torque);
+        assert!((o.wrench.moment.x + l.wrench.moment.x).abs() < 1e-6 * l.generator_torque);
+        // Blade 1 carries a third of the thrust; its flap moment is that thrust's moment arm.
+        assert!(l.root_flap > 0.0 && l.root_flap < l.thrust / 3.0 * (TIP_RADIUS - HUB_RADIUS));
+        // Its edgewise moment about the root is less than a third of the shaft torque, which
+        // also carries the hub radius's arm.
+        assert!(l.root_edge > 0.0 && 3.0 * l.root_edge < l.aero_torque);
     }
 
     #[test]
     fn free_rotor_runs_up_to_its_runaway_speed() {
-        // With no generator torque the rotor accelerates until its aerodynamic torque vanishes.
+        // With no generator torque the rotor accelerates until its hydrodynamic torque vanishes.
+        let speed = settle(1.6, 0.0);
         let blade = fau_20m_blade(15).unwrap();
-        let speed = settle(&blade, 1.6, false);
-        let g = RotorGeometry {
-            blades: 3,
-            hub: HUB_RADIUS,
-            tip: TIP_RADIUS,
-        };
         let torque = |tsr: f64| {
-            steady_rotor(&blade, &g, WATER_DENSITY, 1.6, tsr * 1.6 / TIP_RADIUS, 0.0).torque
+            steady_rotor(&blade, &G, WATER_DENSITY, 1.6, tsr * 1.6 / TIP_RADIUS, 0.0).torque
         };
         // The runaway λ by bisection on the steady torque.
         let (mut lo, mut hi) = (10.0, 40.0);
@@ -208,10 +410,10 @@ mod tests {
 
     #[test]
     fn generator_law_holds_one_tip_speed_ratio_at_every_flow_speed() {
-        let blade = fau_20m_blade(15).unwrap();
+        let k = torque_gain(TIP_RADIUS);
         let tsr: Vec<f64> = [1.0, 1.6, 2.2]
             .iter()
-            .map(|&v| settle(&blade, v, true) * TIP_RADIUS / v)
+            .map(|&v| settle(v, k) * TIP_RADIUS / v)
             .collect();
         eprintln!("generator law: λ = {tsr:.4?} at 1.0, 1.6, 2.2 m/s");
         assert!(
@@ -219,5 +421,38 @@ mod tests {
             "{tsr:?}"
         );
         assert!(tsr[1] > 7.0 && tsr[1] < 12.0);
+    }
+
+    #[test]
+    fn induction_relaxes_after_a_flow_step_with_oyes_tau1() {
+        // Rotor held at a fixed speed; the flow steps from 1.6 to 1.8 m/s. Thrust first jumps
+        // (the kinematics change at once), then follows the induction: its slow tail decays
+        // with τ1 = 1.1/(1 − 1.3ā)·R/V0 of the new state.
+        let omega = 9.0 * 1.6 / TIP_RADIUS;
+        let mut r = rotor(1.0, 0.0);
+        r.speed = omega;
+        r.settle_wake(&motion(&Flow { speed: 1.6 }));
+        let after = Flow { speed: 1.8 };
+        let m = motion(&after);
+        let dt = 0.02;
+        let mut thrust = Vec::new();
+        for _ in 0..(120.0 / dt) as usize {
+            r.update_wake(&m, dt);
+            thrust.push(r.loads(&m).thrust);
+        }
+        let blade = fau_20m_blade(15).unwrap();
+        let steady = steady_rotor(&blade, &G, WATER_DENSITY, 1.8, omega, 0.0);
+        let last = *thrust.last().unwrap();
+        assert!((last - steady.thrust).abs() < 1e-4 * steady.thrust, "{last} vs {}", steady.thrust);
+        // Disc-mean induction of the settled new state, for τ1.
+        let mut settled = rotor(1.0, 0.0);
+        settled.speed = omega;
+        let (a_mean, v0) = settled.quasi_steady(&m, false, |_, _, _| {});
+        let tau1 = dynamic_wake::tau1(a_mean, TIP_RADIUS, v0);
+        let at = |t: f64| thrust[(t / dt) as usize - 1] - last;
+        let (t0, t1) = (3.0 * tau1, 5.0 * tau1);
+        let measured = (t1 - t0) / (at(t0) / at(t1)).ln();
+        eprintln!("τ1 {tau1:.3} s (ā {a_mean:.3}), measured {measured:.3} s");
+        assert!((measured - tau1).abs() < 0.03 * tau1);
     }
 }
