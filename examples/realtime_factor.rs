@@ -18,6 +18,8 @@ fn parameters(segments: usize) -> Parameters {
         seabed_depth: 325.0,
         start_at_equilibrium: true,
         pump_rate: 0.0,
+        blade_elements: 15,
+        rotor_senses: [1.0, -1.0],
     }
 }
 

@@ -1,7 +1,7 @@
 //! The static start: the moored system's equilibrium for the start inputs, so that a run with
 //! constant inputs shows no start-up transient.
 //!
-//! Unknowns are the body's downstream position x, depth z and pitch θ (roll, yaw and y stay
+//! Unknowns are the body's range and elevation seen from the anchor, and its pitch θ (roll, yaw and y stay
 //! zero: the turbine and its loads are symmetric about the x–z plane in a current along x).
 //! For each trial pose the cable settles into its lumped-mass static shape under the current
 //! (Newton on the node positions, warm-started from the last shape), and the residual is the body's net
@@ -34,25 +34,29 @@ pub fn first_guess_x(cable_length: f64, seabed_depth: f64, depth: f64) -> f64 {
 pub fn settle(sim: &mut Simulation, full: bool) -> Result<(), String> {
     let p = sim.parameters().clone();
     let x0 = first_guess_x(p.cable_length, p.seabed_depth, p.initial_depth);
+    // The full pose in polar form about the anchor — range ρ and elevation β of the body —
+    // so that the nearly inextensible cable's stiff direction (ρ) and the soft swing (β) are
+    // separate unknowns: in (x, depth) Newton must follow a curved, narrow valley.
+    let rise = p.seabed_depth - p.initial_depth;
     let mut u = if full {
-        DVector::from_vec(vec![x0, p.initial_depth, 0.0])
+        DVector::from_vec(vec![x0.hypot(rise), rise.atan2(x0), 0.0])
     } else {
         DVector::from_vec(vec![x0])
     };
     let pose = |u: &DVector<f64>| -> (f64, f64, f64) {
         if full {
-            (u[0], u[1], u[2])
+            (u[0] * u[1].cos(), p.seabed_depth - u[0] * u[1].sin(), u[2])
         } else {
             (u[0], p.initial_depth, 0.0)
         }
     };
     let steps = if full {
-        vec![0.5, 0.5, 0.005]
+        vec![0.02, 1e-4, 1e-3]
     } else {
         vec![0.5]
     };
     let limits = if full {
-        vec![50.0, 20.0, 0.2]
+        vec![20.0, 0.1, 0.2]
     } else {
         vec![50.0]
     };
@@ -128,6 +132,7 @@ fn residual(
         rate: Vector3::zeros(),
     };
     sim.set_body(&body);
+    sim.balance_rotors(&body);
     let top = Simulation::attachment(&body).0;
     let flow = sim.flow().clone();
     let time = sim.time();
@@ -140,7 +145,7 @@ fn residual(
         cable.set_shape(&nodes);
     }
     cable.solve_static(&flow, time, CABLE_TOLERANCE)?;
-    let w = sim.loads(time, &body);
+    let w = sim.total_loads(time, &body);
     let f = body.attitude * w.force;
     Ok(if full {
         DVector::from_vec(vec![f.x, f.z, w.moment.y])

@@ -4,19 +4,27 @@
 //! sum → derivatives. Nothing here allocates after [`Simulation::new`].
 
 use crate::physics::added_mass;
+use crate::physics::bem::RotorGeometry;
 use crate::physics::cable::{Cable, CableProperties};
 use crate::physics::constants::GRAVITY;
 use crate::physics::flow::Flow;
 use crate::physics::frames;
-use crate::physics::hull::Hull;
+use crate::physics::hull::{
+    Hull, NACELLE_Y, TANK_DIAMETER, WING_CHORD, WING_SPAN, WING_THICKNESS,
+};
 use crate::physics::integrator::rk4;
 use crate::physics::kinematics::BodyMotion;
 use crate::physics::mass::{DryBody, MassProperties};
-use crate::physics::rigid_body::{self, BodyState, BodyVector};
+use crate::physics::polar::Polar;
+use crate::physics::rigid_body::{self, gyroscopic_moment, BodyState, BodyVector};
+use crate::physics::rotor::{torque_gain, Rotor, RotorLoads};
+use crate::physics::rotor_blade::{fau_20m_blade, BladeElement, HUB_RADIUS, TIP_RADIUS};
 use crate::physics::tank::BallastTank;
+use crate::physics::wing::{Wing, WingLoads};
 use crate::physics::wrench::Wrench;
 use nalgebra::{UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
+use std::sync::Arc;
 
 /// Set before the run starts.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -35,6 +43,10 @@ pub struct Parameters {
     pub start_at_equilibrium: bool,
     /// Volume rate of each chamber's pump [m³/s]; zero fills instantly.
     pub pump_rate: f64,
+    /// Elements per blade.
+    pub blade_elements: usize,
+    /// Spin sense of rotor 1 (starboard) and rotor 2 (port): +1 about body +x, −1 about −x.
+    pub rotor_senses: [f64; 2],
 }
 
 /// The cable attachment point on the body, body frame [m] (seed Table 1: CAP = [2.72, 0, 2]).
@@ -42,6 +54,28 @@ pub const CABLE_ATTACHMENT: Vector3<f64> = Vector3::new(2.72, 0.0, 2.0);
 
 /// Allowed range of `cable_segments`.
 pub const CABLE_SEGMENTS: std::ops::RangeInclusive<usize> = 4..=200;
+/// Allowed range of `blade_elements`.
+pub const BLADE_ELEMENTS: std::ops::RangeInclusive<usize> = 5..=40;
+
+/// Rotor hubs, body frame [m]: on the nacelle axes at the outer ends of the wing (seed §2.1),
+/// rotor 1 starboard, rotor 2 port, one metre ahead of the 4 m nacelles' front faces.
+/// The seed gives no vertical position: see `HUB_DEPTH`.
+pub const HUBS: [Vector3<f64>; 2] = [
+    Vector3::new(3.0, NACELLE_Y, HUB_DEPTH),
+    Vector3::new(3.0, -NACELLE_Y, HUB_DEPTH),
+];
+/// Depth of the rotor axes below the body origin [m]. CALIBRATED: the seed gives no vertical
+/// position for the rotors (its Fig. 1 is not to scale). The thrust line's depth against the
+/// cable's pull at the CAP (2 m below) sets the pitch trim: on the tank axis (0 m) the body
+/// trims 15–20° nose up at 50/50 and 1.6 m/s, at the CAP's depth 23° nose down. 1.28 m puts
+/// the static equilibrium of that case level (pitch −0.05°), as the seed's Table 3 has it
+/// (0°). The nacelles' hull strips stay on the tank axis, where Table 1's inertia puts them;
+/// the shafts sit 1.28 m low inside the 6 m generator rings. See docs/validation.md.
+pub const HUB_DEPTH: f64 = 1.28;
+/// Interval of the quasi-steady BEM solutions that drive the dynamic wake [s]: a tenth of the
+/// shortest Øye τ2 at 2.2 m/s (0.13·1.1·R/V ≈ 0.65 s) or less, so the filters see a smooth
+/// input, while the loads are evaluated every step from the induction state.
+pub const WAKE_INTERVAL: f64 = 0.06;
 
 /// Held constant over each communication step.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -84,6 +118,54 @@ pub struct Outputs {
     pub anchor_distance: f64,
     /// Earth-frame points of the cable at fractions 0, 0.1, …, 1 of its length from the anchor.
     pub cable_shape: [Vector3<f64>; CABLE_SHAPE_POINTS],
+    pub wing: WingLoads,
+    pub rotors: [RotorOutputs; 2],
+}
+
+/// What an engineer reads off one rotor and its generator.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RotorOutputs {
+    /// Electrical power [W].
+    pub power: f64,
+    pub thrust: f64,
+    pub aero_torque: f64,
+    pub generator_torque: f64,
+    /// Spin rate relative to the body, in the rotor's own sense [rad/s].
+    pub speed: f64,
+    pub tip_speed_ratio: f64,
+    pub cp: f64,
+    pub ct: f64,
+    pub root_flap: f64,
+    pub root_edge: f64,
+}
+
+impl RotorOutputs {
+    fn new(l: &RotorLoads, speed: f64) -> Self {
+        let area = std::f64::consts::PI * TIP_RADIUS * TIP_RADIUS;
+        let v = l.inflow;
+        let q = 0.5 * crate::physics::constants::WATER_DENSITY * area * v * v;
+        let (cp, ct, tsr) = if v > 0.0 {
+            (
+                l.aero_torque * speed / (q * v),
+                l.thrust / q,
+                speed * TIP_RADIUS / v,
+            )
+        } else {
+            (0.0, 0.0, 0.0)
+        };
+        RotorOutputs {
+            power: l.electrical_power(speed),
+            thrust: l.thrust,
+            aero_torque: l.aero_torque,
+            generator_torque: l.generator_torque,
+            speed,
+            tip_speed_ratio: tsr,
+            cp,
+            ct,
+            root_flap: l.root_flap,
+            root_edge: l.root_edge,
+        }
+    }
 }
 
 /// Switches for tests that isolate one effect; the FMU always runs with everything on.
@@ -92,6 +174,18 @@ pub struct Options {
     pub hull_drag: bool,
     /// The cable acts on the body and moves; off, the body is free.
     pub mooring: bool,
+    pub wing: bool,
+    /// The rotors load the body and spin; off, they stand still and carry nothing.
+    pub rotors: bool,
+}
+
+impl Options {
+    pub const ALL: Options = Options {
+        hull_drag: true,
+        mooring: true,
+        wing: true,
+        rotors: true,
+    };
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -105,10 +199,25 @@ pub struct Simulation {
     tank: BallastTank,
     hull: Hull,
     cable: Cable,
+    wing: Wing,
+    rotors: [Rotor; 2],
+    /// Time since the dynamic wake was last updated [s].
+    wake_clock: f64,
     flow: Flow,
     /// Actual fore and aft fill fractions.
     fills: [f64; 2],
     mass: MassProperties,
+}
+
+/// The rotor geometry of the FAU 20 m rotor (REFERENCE.md §2).
+const ROTOR_GEOMETRY: RotorGeometry = RotorGeometry {
+    blades: 3,
+    hub: HUB_RADIUS,
+    tip: TIP_RADIUS,
+};
+
+fn blade(elements: usize) -> Result<Arc<[BladeElement]>, String> {
+    Ok(fau_20m_blade(elements)?.into())
 }
 
 impl Simulation {
@@ -149,22 +258,39 @@ impl Simulation {
         let nodes = Cable::catenary_shape(&props, &anchor, &top, n)
             .unwrap_or_else(|| straight_line(&anchor, &top, n));
         let cable = Cable::new(props, &nodes, parameters.seabed_depth);
+        let wing = Wing::new(
+            Polar::wing()?,
+            TANK_DIAMETER / 2.0,
+            WING_SPAN,
+            WING_CHORD,
+            WING_THICKNESS,
+        );
+        let blade = blade(parameters.blade_elements)?;
+        let rotors = [0, 1].map(|k| {
+            Rotor::new(
+                blade.clone(),
+                ROTOR_GEOMETRY,
+                HUBS[k],
+                parameters.rotor_senses[k],
+                torque_gain(TIP_RADIUS),
+            )
+        });
         let mut sim = Simulation {
             flow: Flow {
                 speed: inputs.flow_speed,
             },
             parameters,
             inputs,
-            options: Options {
-                hull_drag: true,
-                mooring: true,
-            },
+            options: Options::ALL,
             time: start,
             state: body.to_vector(),
             dry,
             tank,
             hull: Hull::baseline(),
             cable,
+            wing,
+            rotors,
+            wake_clock: 0.0,
             fills,
             mass,
         };
@@ -218,6 +344,11 @@ impl Simulation {
     }
 
     pub fn set_options(&mut self, options: Options) {
+        if !options.rotors {
+            for r in &mut self.rotors {
+                r.speed = 0.0;
+            }
+        }
         self.options = options;
     }
 
@@ -256,10 +387,42 @@ impl Simulation {
         for i in 0..n as usize {
             let t = self.time + i as f64 * dt;
             self.pump(dt);
-            let top_start = Self::attachment(&BodyState::from_vector(&self.state)).0;
-            let mut x = rk4(|t, x| self.derivative(t, x), t, &self.state, dt);
+            let start = BodyState::from_vector(&self.state);
+            let top_start = Self::attachment(&start).0;
+            self.wake_clock += dt;
+            if self.wake_clock >= WAKE_INTERVAL * (1.0 - 1e-9) && self.options.rotors {
+                let motion = motion(&self.flow, t, &start);
+                for r in &mut self.rotors {
+                    r.update_wake(&motion, self.wake_clock);
+                }
+                self.wake_clock = 0.0;
+            }
+            // The rotors' loads are held over the step (like the cable's nodes): they change
+            // with the induction state and the spin, both integrated below, and their
+            // iteration-free evaluation is still the dearest force model.
+            let held = self.rotor_loads(t, &start);
+            let mut rotor_wrench = held[0].wrench;
+            rotor_wrench += held[1].wrench;
+            let spins = [self.rotors[0].spin(), self.rotors[1].spin()];
+            let mut x = rk4(
+                |t, x| {
+                    let s = BodyState::from_vector(x);
+                    let mut w = self.loads(t, &s);
+                    w += rotor_wrench;
+                    w.moment += gyroscopic_moment(&s.rate, &spins);
+                    rigid_body::derivative(&s, &self.mass, &w)
+                },
+                t,
+                &self.state,
+                dt,
+            );
             normalise_quaternion(&mut x);
             self.state = x;
+            if self.options.rotors {
+                for (r, l) in self.rotors.iter_mut().zip(&held) {
+                    r.advance_spin(dt, l.aero_torque);
+                }
+            }
             if self.options.mooring {
                 let top_end = Self::attachment(&BodyState::from_vector(&x)).0;
                 self.cable.advance(dt, &top_start, &top_end, &self.flow, t);
@@ -282,21 +445,63 @@ impl Simulation {
         Ok(())
     }
 
-    /// Sum of all loads on the body, body frame, about the origin.
+    /// Both rotors' loads at body state `s` with their present spin and induction.
+    pub fn rotor_loads(&self, t: f64, s: &BodyState) -> [RotorLoads; 2] {
+        if !self.options.rotors {
+            return [RotorLoads::default(); 2];
+        }
+        let motion = motion(&self.flow, t, s);
+        [self.rotors[0].loads(&motion), self.rotors[1].loads(&motion)]
+    }
+
+    pub fn rotors(&self) -> &[Rotor; 2] {
+        &self.rotors
+    }
+
+    /// Every load on the body with the rotors included: what the static start balances.
+    pub fn total_loads(&self, t: f64, s: &BodyState) -> Wrench {
+        let mut w = self.loads(t, s);
+        for l in self.rotor_loads(t, s) {
+            w += l.wrench;
+        }
+        let spins = [self.rotors[0].spin(), self.rotors[1].spin()];
+        w.moment += gyroscopic_moment(&s.rate, &spins);
+        w
+    }
+
+    /// Sets each rotor at body state `s` to the spin where its hydrodynamic torque meets the
+    /// generator's, with the wake settled: a rotor that has run long in this state.
+    pub fn balance_rotors(&mut self, s: &BodyState) {
+        let motion = motion(&self.flow, self.time, s);
+        for r in &mut self.rotors {
+            r.balance(&motion);
+        }
+        self.wake_clock = 0.0;
+    }
+
+    /// Puts back the constant tables an FMU state does not carry, checking that the stored
+    /// state fits them.
+    pub fn restore_tables(&mut self) -> Result<(), String> {
+        validate(&self.parameters)?;
+        let blade = blade(self.parameters.blade_elements)?;
+        for r in &mut self.rotors {
+            r.attach_blade(blade.clone())?;
+        }
+        Ok(())
+    }
+
+    /// Loads on the body without the rotors, body frame, about the origin.
     pub fn loads(&self, t: f64, s: &BodyState) -> Wrench {
         let rot = frames::body_to_earth(&s.attitude);
         let gravity_earth = Vector3::new(0.0, 0.0, self.mass.mass * GRAVITY);
         let mut total = Wrench::at(&self.mass.cg, rot.inverse_transform_vector(&gravity_earth));
         total += self.hull.buoyancy(&s.position, &rot).0;
+        let motion = motion(&self.flow, t, s);
         if self.options.hull_drag {
-            total += self.hull.drag(&BodyMotion {
-                position: s.position,
-                rot,
-                velocity: s.velocity,
-                rate: s.rate,
-                flow: &self.flow,
-                time: t,
-            });
+            total += self.hull.drag(&motion);
+        }
+        if self.options.wing {
+            total += self.wing.loads(&motion).wrench;
         }
         if self.options.mooring {
             let (top, top_vel) = Self::attachment(s);
@@ -304,11 +509,6 @@ impl Simulation {
             total += Wrench::at(&CABLE_ATTACHMENT, rot.inverse_transform_vector(&cable));
         }
         total
-    }
-
-    fn derivative(&self, t: f64, x: &BodyVector) -> BodyVector {
-        let s = BodyState::from_vector(x);
-        rigid_body::derivative(&s, &self.mass, &self.loads(t, &s))
     }
 
     /// Buoyancy minus weight [N], positive up.
@@ -372,6 +572,11 @@ impl Simulation {
                 self.cable
                     .point_at(k as f64 / (CABLE_SHAPE_POINTS - 1) as f64)
             }),
+            wing: self.wing.loads(&motion(&self.flow, self.time, &s)),
+            rotors: {
+                let l = self.rotor_loads(self.time, &s);
+                [0, 1].map(|k| RotorOutputs::new(&l[k], self.rotors[k].speed))
+            },
         }
     }
 }
@@ -396,6 +601,18 @@ fn validate(p: &Parameters) -> Result<(), String> {
         return Err(format!(
             "pump_rate must be finite and not negative, got {}",
             p.pump_rate
+        ));
+    }
+    if !BLADE_ELEMENTS.contains(&p.blade_elements) {
+        return Err(format!(
+            "blade_elements must lie in {BLADE_ELEMENTS:?}, got {}",
+            p.blade_elements
+        ));
+    }
+    if p.rotor_senses.iter().any(|s| s.abs() != 1.0) {
+        return Err(format!(
+            "rotor senses must be +1 or -1, got {:?}",
+            p.rotor_senses
         ));
     }
     if !CABLE_SEGMENTS.contains(&p.cable_segments) {
@@ -425,6 +642,18 @@ pub fn straight_line(a: &Vector3<f64>, b: &Vector3<f64>, segments: usize) -> Vec
     (0..=segments)
         .map(|i| a + (b - a) * (i as f64 / segments as f64))
         .collect()
+}
+
+/// The body's motion at state `s` as the force models see it.
+fn motion<'a>(flow: &'a Flow, t: f64, s: &BodyState) -> BodyMotion<'a> {
+    BodyMotion {
+        position: s.position,
+        rot: frames::body_to_earth(&s.attitude),
+        velocity: s.velocity,
+        rate: s.rate,
+        flow,
+        time: t,
+    }
 }
 
 fn normalise_quaternion(x: &mut BodyVector) {

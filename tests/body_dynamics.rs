@@ -35,6 +35,8 @@ fn simulation(fills: (f64, f64), flow: f64, step: f64) -> Simulation {
         seabed_depth: 325.0,
         start_at_equilibrium: false,
         pump_rate: 0.0,
+        blade_elements: 15,
+        rotor_senses: [1.0, -1.0],
     };
     let i = Inputs {
         flow_speed: flow,
@@ -45,6 +47,8 @@ fn simulation(fills: (f64, f64), flow: f64, step: f64) -> Simulation {
     sim.set_options(Options {
         hull_drag: true,
         mooring: false,
+        wing: false,
+        rotors: false,
     });
     let mut b = sim.body();
     b.position.x = 0.0;
@@ -122,6 +126,8 @@ fn small_pitch_oscillation_period_matches_the_hand_formula() {
     sim.set_options(Options {
         hull_drag: false,
         mooring: false,
+        wing: false,
+        rotors: false,
     });
     with_attitude(
         &mut sim,
@@ -160,6 +166,8 @@ fn perturbed(step: f64) -> Simulation {
     sim.set_options(Options {
         hull_drag: false,
         mooring: false,
+        wing: false,
+        rotors: false,
     });
     with_attitude(
         &mut sim,

@@ -191,6 +191,8 @@ fn parameters(n: usize, equilibrium: bool) -> Parameters {
         seabed_depth: SEABED,
         start_at_equilibrium: equilibrium,
         pump_rate: 0.0,
+        blade_elements: 15,
+        rotor_senses: [1.0, -1.0],
     }
 }
 

@@ -86,7 +86,13 @@ impl Core {
         if !r.0.is_empty() {
             return Err(format!("{} trailing bytes after the FMU state", r.0.len()));
         }
-        postcard::from_bytes(payload).map_err(|e| format!("corrupt FMU state payload: {e}"))
+        let mut core: Core =
+            postcard::from_bytes(payload).map_err(|e| format!("corrupt FMU state payload: {e}"))?;
+        if let Some(sim) = core.simulation.as_mut() {
+            sim.restore_tables()
+                .map_err(|e| format!("corrupt FMU state payload: {e}"))?;
+        }
+        Ok(core)
     }
 }
 

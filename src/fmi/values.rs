@@ -44,6 +44,8 @@ impl Values {
             seabed_depth: self.get(SEABED_DEPTH),
             start_at_equilibrium: self.get(START_AT_EQUILIBRIUM) != 0.0,
             pump_rate: self.get(PUMP_RATE),
+            blade_elements: self.get(BLADE_ELEMENTS) as usize,
+            rotor_senses: [self.get(ROTOR_SENSE_1), self.get(ROTOR_SENSE_2)],
         }
     }
 
@@ -75,6 +77,22 @@ impl Values {
         self.set(CABLE_TENSION_ANCHOR, o.cable_tension_anchor);
         self.set(CABLE_ANGLE_TOP, o.cable_angle_top);
         self.set(ANCHOR_DISTANCE, o.anchor_distance);
+        self.set(WING_ANGLE_OF_ATTACK, o.wing.angle_of_attack);
+        self.set(WING_LIFT, o.wing.lift);
+        self.set(WING_DRAG, o.wing.drag);
+        self.set(POWER, o.rotors[0].power + o.rotors[1].power);
+        for (k, r) in o.rotors.iter().enumerate() {
+            self.set(POWER_1 + k, r.power);
+            self.set(THRUST_1 + k, r.thrust);
+            self.set(ROTOR_TORQUE_1 + k, r.aero_torque);
+            self.set(GENERATOR_TORQUE_1 + k, r.generator_torque);
+            self.set(ROTOR_SPEED_1 + k, r.speed);
+            self.set(TIP_SPEED_RATIO_1 + k, r.tip_speed_ratio);
+            self.set(CP_1 + k, r.cp);
+            self.set(CT_1 + k, r.ct);
+            self.set(ROOT_FLAP_MOMENT_1 + k, r.root_flap);
+            self.set(ROOT_EDGE_MOMENT_1 + k, r.root_edge);
+        }
         for (k, p) in o.cable_shape.iter().enumerate() {
             self.set(CABLE_X + k, p.x);
             self.set(CABLE_Y + k, p.y);
@@ -93,6 +111,9 @@ const CABLE_LENGTH: usize = slot(vr::CABLE_LENGTH);
 const SEABED_DEPTH: usize = slot(vr::SEABED_DEPTH);
 const START_AT_EQUILIBRIUM: usize = slot(vr::START_AT_EQUILIBRIUM);
 const PUMP_RATE: usize = slot(vr::PUMP_RATE);
+const BLADE_ELEMENTS: usize = slot(vr::BLADE_ELEMENTS);
+const ROTOR_SENSE_1: usize = slot(vr::ROTOR_SENSE_1);
+const ROTOR_SENSE_2: usize = slot(vr::ROTOR_SENSE_2);
 const DEPTH: usize = slot(vr::DEPTH);
 const X: usize = slot(vr::X);
 const Y: usize = slot(vr::Y);
@@ -112,6 +133,33 @@ const CABLE_TENSION_TOP: usize = slot(vr::CABLE_TENSION_TOP);
 const CABLE_TENSION_ANCHOR: usize = slot(vr::CABLE_TENSION_ANCHOR);
 const CABLE_ANGLE_TOP: usize = slot(vr::CABLE_ANGLE_TOP);
 const ANCHOR_DISTANCE: usize = slot(vr::ANCHOR_DISTANCE);
+const WING_ANGLE_OF_ATTACK: usize = slot(vr::WING_ANGLE_OF_ATTACK);
+const WING_LIFT: usize = slot(vr::WING_LIFT);
+const WING_DRAG: usize = slot(vr::WING_DRAG);
+const POWER: usize = slot(vr::POWER);
+// Per-rotor rows come in pairs, rotor 1 then rotor 2 (checked below).
+const POWER_1: usize = slot(vr::POWER_1);
+const THRUST_1: usize = slot(vr::THRUST_1);
+const ROTOR_TORQUE_1: usize = slot(vr::ROTOR_TORQUE_1);
+const GENERATOR_TORQUE_1: usize = slot(vr::GENERATOR_TORQUE_1);
+const ROTOR_SPEED_1: usize = slot(vr::ROTOR_SPEED_1);
+const TIP_SPEED_RATIO_1: usize = slot(vr::TIP_SPEED_RATIO_1);
+const CP_1: usize = slot(vr::CP_1);
+const CT_1: usize = slot(vr::CT_1);
+const ROOT_FLAP_MOMENT_1: usize = slot(vr::ROOT_FLAP_MOMENT_1);
+const ROOT_EDGE_MOMENT_1: usize = slot(vr::ROOT_EDGE_MOMENT_1);
+const _: () = {
+    assert!(slot(vr::POWER_2) == POWER_1 + 1);
+    assert!(slot(vr::THRUST_2) == THRUST_1 + 1);
+    assert!(slot(vr::ROTOR_TORQUE_2) == ROTOR_TORQUE_1 + 1);
+    assert!(slot(vr::GENERATOR_TORQUE_2) == GENERATOR_TORQUE_1 + 1);
+    assert!(slot(vr::ROTOR_SPEED_2) == ROTOR_SPEED_1 + 1);
+    assert!(slot(vr::TIP_SPEED_RATIO_2) == TIP_SPEED_RATIO_1 + 1);
+    assert!(slot(vr::CP_2) == CP_1 + 1);
+    assert!(slot(vr::CT_2) == CT_1 + 1);
+    assert!(slot(vr::ROOT_FLAP_MOMENT_2) == ROOT_FLAP_MOMENT_1 + 1);
+    assert!(slot(vr::ROOT_EDGE_MOMENT_2) == ROOT_EDGE_MOMENT_1 + 1);
+};
 // The generated table lists each row with a count as consecutive variables.
 const CABLE_X: usize = slot(vr::CABLE_X_0);
 const CABLE_Y: usize = slot(vr::CABLE_Y_0);

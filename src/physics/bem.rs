@@ -113,7 +113,7 @@ fn evaluate(
 }
 
 /// Brent's method on [lo, hi] with f(lo), f(hi) of opposite signs.
-fn brent(mut f: impl FnMut(f64) -> f64, lo: f64, hi: f64, flo: f64, fhi: f64) -> f64 {
+pub(crate) fn brent(mut f: impl FnMut(f64) -> f64, lo: f64, hi: f64, flo: f64, fhi: f64) -> f64 {
     let (mut a, mut b, mut fa, mut fb) = (lo, hi, flo, fhi);
     if fa.abs() < fb.abs() {
         std::mem::swap(&mut a, &mut b);

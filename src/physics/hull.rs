@@ -64,15 +64,15 @@ pub struct Hull {
 
 /// Tank: 15 m long, 2.2 m bore (Table 2).
 const TANK_LENGTH: f64 = 15.0;
-const TANK_DIAMETER: f64 = 2.2;
+pub const TANK_DIAMETER: f64 = 2.2;
 /// Nacelle (generator): 4 m long, 6 m outer and 4 m inner diameter (Table 2).
 const NACELLE_LENGTH: f64 = 4.0;
 const NACELLE_OUTER: f64 = 6.0;
 const NACELLE_INNER: f64 = 4.0;
 /// Wing: 15 m span each side, 5 m chord, 0.6 m thick (Table 2).
-const WING_SPAN: f64 = 15.0;
-const WING_CHORD: f64 = 5.0;
-const WING_THICKNESS: f64 = 0.6;
+pub const WING_SPAN: f64 = 15.0;
+pub const WING_CHORD: f64 = 5.0;
+pub const WING_THICKNESS: f64 = 0.6;
 /// Section area of a NACA 4-digit thickness form per unit t·c (see module docs).
 const NACA_AREA_FACTOR: f64 = 0.68505;
 /// Lateral position of the nacelle axes [m] (see module docs).

@@ -17,7 +17,7 @@
 //! body's roll acceleration is left out of the spin equation (it is the spin rate relative to
 //! the body that is integrated, and the body's roll rate stays below 1e-3 of it).
 
-use super::bem::{solve_element, solve_element_near, ElementState, RotorGeometry};
+use super::bem::{brent, solve_element, solve_element_near, ElementState, RotorGeometry};
 use super::constants::WATER_DENSITY;
 use super::dynamic_wake::{self, WakeElement};
 use super::kinematics::BodyMotion;
@@ -126,9 +126,46 @@ impl Rotor {
     }
 
     /// Puts back the constant blade data after the state was read from storage.
-    pub fn attach_blade(&mut self, blade: Arc<[BladeElement]>) {
-        self.scratch = vec![(Vector2::zeros(), 0.0); self.wake.len()];
+    pub fn attach_blade(&mut self, blade: Arc<[BladeElement]>) -> Result<(), String> {
+        let n = self.geometry.blades * blade.len();
+        if self.wake.len() != n || self.phi.len() != n || self.geometry.blades == 0 {
+            return Err(format!(
+                "the stored rotor has {} wake elements, its blades need {n}",
+                self.wake.len()
+            ));
+        }
+        self.scratch = vec![(Vector2::zeros(), 0.0); n];
         self.blade = blade;
+        Ok(())
+    }
+
+    /// Sets the spin where the hydrodynamic torque meets the generator's, with the wake
+    /// settled for it: the rotor after a long run in this motion. Brent's method over the
+    /// tip-speed ratio 0.5…40 of the hub's axial inflow; a rotor without inflow stands still.
+    pub fn balance(&mut self, motion: &BodyMotion) {
+        let v = -motion.relative_water(&self.hub).0.x;
+        let tip = self.geometry.tip;
+        let mut excess = |omega: f64| {
+            self.speed = omega;
+            self.settle_wake(motion);
+            let l = self.loads(motion);
+            l.aero_torque - l.generator_torque
+        };
+        let (lo, hi) = (0.5 * v / tip, 40.0 * v / tip);
+        let omega = if v <= 0.0 {
+            0.0
+        } else {
+            let (flo, fhi) = (excess(lo), excess(hi));
+            if flo <= 0.0 {
+                0.0
+            } else if fhi >= 0.0 {
+                hi
+            } else {
+                brent(excess, lo, hi, flo, fhi)
+            }
+        };
+        self.speed = omega;
+        self.settle_wake(motion);
     }
 
     pub fn spin(&self) -> Spin {
