@@ -72,10 +72,12 @@ pub const HUBS: [Vector3<f64>; 2] = [
 /// (0°). The nacelles' hull strips stay on the tank axis, where Table 1's inertia puts them;
 /// the shafts sit 1.28 m low inside the 6 m generator rings. See docs/validation.md.
 pub const HUB_DEPTH: f64 = 1.28;
-/// Interval of the quasi-steady BEM solutions that drive the dynamic wake [s]: a tenth of the
-/// shortest Øye τ2 at 2.2 m/s (0.13·1.1·R/V ≈ 0.65 s) or less, so the filters see a smooth
-/// input, while the loads are evaluated every step from the induction state.
-pub const WAKE_INTERVAL: f64 = 0.06;
+/// Interval of the quasi-steady BEM solutions that drive the dynamic wake [s]: under a sixth
+/// of the shortest Øye τ2 at 2.2 m/s (0.13·1.1·R/V ≈ 0.65 s), where the filters' update
+/// converges to within 1 % of a step (`dynamic_wake` tests); the loads are still evaluated
+/// every step from the induction state. The quasi-steady solutions are the model's dearest
+/// part, so this interval is a cost choice.
+pub const WAKE_INTERVAL: f64 = 0.1;
 
 /// Held constant over each communication step.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

@@ -188,10 +188,10 @@ pub fn solve_element(
     evaluate(e, g, vx, vy, pitch, vx.atan2(vy)).1
 }
 
-/// [`solve_element`] warm-started from a previous solution's inflow angle `guess`: a bracket
-/// of ±0.02 rad about it, inside the guess's own interval, usually holds the root when the
-/// inflow has changed little, and Brent's method then needs a few residuals instead of a
-/// full search. Without a sign change there it is the full search.
+/// [`solve_element`] warm-started from a previous solution's inflow angle `guess`: secant
+/// steps from it, kept inside the guess's own interval, usually reach the root in three or
+/// four residuals when the inflow has changed little. The root is accepted only once a sign
+/// change brackets it within 1e-9 rad; otherwise it is the full bracketed search.
 pub fn solve_element_near(
     e: &BladeElement,
     g: &RotorGeometry,
@@ -208,12 +208,29 @@ pub fn solve_element_near(
     } else {
         (-FRAC_PI_4, -eps)
     };
-    let (a, b) = ((guess - 0.02).max(lo), (guess + 0.02).min(hi));
     let r = |phi: f64| evaluate(e, g, vx, vy, pitch, phi).0;
-    let (fa, fb) = (r(a), r(b));
-    if a < b && fa * fb < 0.0 {
-        let phi = brent(r, a, b, fa, fb);
-        return evaluate(e, g, vx, vy, pitch, phi).1;
+    let (mut x0, mut x1) = (guess.clamp(lo, hi), (guess + 1e-3).clamp(lo, hi));
+    if x0 == x1 {
+        x1 = x0 - 1e-3;
+    }
+    let (mut f0, mut f1) = (r(x0), r(x1));
+    for _ in 0..8 {
+        if f1 == f0 {
+            break;
+        }
+        let x2 = (x1 - f1 * (x1 - x0) / (f1 - f0)).clamp(lo, hi);
+        (x0, f0) = (x1, f1);
+        x1 = x2;
+        f1 = r(x1);
+        if (x1 - x0).abs() < 1e-9 {
+            // Confirm the bracket so that a converged secant never settles off a root.
+            let d = 1e-9_f64.max((x1 - x0).abs());
+            let (a, b) = ((x1 - d).max(lo), (x1 + d).min(hi));
+            if r(a) * r(b) <= 0.0 {
+                return evaluate(e, g, vx, vy, pitch, x1).1;
+            }
+            break;
+        }
     }
     solve_element(e, g, vx, vy, pitch)
 }
