@@ -10,9 +10,11 @@
 //! correction when the disc is misaligned. The loads at any instant need no iteration: they
 //! follow from the kinematics and the current induced velocity.
 //!
-//! Generator (REFERENCE.md §2, FAU `controller_v2.m`): τ = K·ω·|ω| with
-//! K = ½ρπR⁵·Cp,max/λ*³ (Cp,max 0.55, λ* 10.14), efficiency 0.98. The FAU lag of α = 700 1/s
-//! (1.4 ms) is far below any step this model takes, so the torque follows the law at once.
+//! Generator (REFERENCE.md §2, FAU `controller_v2.m`): its torque follows the law K·ω·|ω|
+//! through a first-order lag dτ/dt = α(K·ω|ω| − τ), α = 700 1/s, with
+//! K = ½ρπR⁵·Cp,max/λ*³ (Cp,max 0.55, λ* 10.14), efficiency 0.98. The lag's 1.4 ms is far
+//! below the 20 ms step, so it is integrated exactly for the step's end value together with the
+//! spin (see [`Rotor::advance_spin`]).
 //! Seed eq. 2's −ω_y·ω_z·(I_z^r − I_y^r) vanishes for a three-bladed rotor (I_y^r = I_z^r); the
 //! body's roll acceleration is left out of the spin equation (it is the spin rate relative to
 //! the body that is integrated, and the body's roll rate stays below 1e-3 of it).
@@ -31,9 +33,10 @@ use std::sync::Arc;
 
 /// Rotor inertia about its shaft [kg m²] (seed Table 1, each).
 pub const ROTOR_INERTIA: f64 = 1.87e5;
-/// The FAU torque law's design point (REFERENCE.md §2).
+/// The FAU torque law's design point and the generator's lag rate (REFERENCE.md §2).
 const CP_MAX: f64 = 0.55;
 const TSR_DESIGN: f64 = 10.14;
+pub const GENERATOR_LAG_RATE: f64 = 700.0;
 pub const GENERATOR_EFFICIENCY: f64 = 0.98;
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -52,6 +55,8 @@ pub struct Rotor {
     /// azimuth about the spin vector from body −z (blade 1 up at zero) [rad].
     pub speed: f64,
     pub azimuth: f64,
+    /// The generator's braking torque, lagging its law [N m].
+    pub generator_torque: f64,
     /// Induced velocity of every element, blade-major.
     wake: Vec<WakeElement>,
     /// Each element's last inflow angle, the next solve's warm start [rad].
@@ -119,6 +124,7 @@ impl Rotor {
             gain,
             speed: 0.0,
             azimuth: 0.0,
+            generator_torque: 0.0,
             wake: vec![WakeElement::default(); n],
             phi: vec![0.3; n],
             scratch: vec![(Vector2::zeros(), 0.0); n],
@@ -147,6 +153,7 @@ impl Rotor {
         let tip = self.geometry.tip;
         let mut excess = |omega: f64| {
             self.speed = omega;
+            self.generator_torque = self.gain * omega * omega;
             self.settle_wake(motion);
             let l = self.loads(motion);
             l.aero_torque - l.generator_torque
@@ -165,6 +172,7 @@ impl Rotor {
             }
         };
         self.speed = omega;
+        self.generator_torque = self.gain * omega * omega;
         self.settle_wake(motion);
     }
 
@@ -310,20 +318,22 @@ impl Rotor {
             }
         });
         out.inflow /= weights;
-        out.generator_torque = self.gain * self.speed * self.speed.abs();
+        out.generator_torque = self.generator_torque;
         // The shaft passes the hydrodynamic torque to the generator, not to the body: the body
         // feels the generator's reaction instead (seed §2.2).
         out.wrench.moment += Vector3::x() * (self.sense * (out.generator_torque - out.aero_torque));
         out
     }
 
-    /// Advances spin and azimuth over `dt` under the hydrodynamic torque `aero_torque`, held:
-    /// the generator's torque is taken at the end of the step (implicit), which keeps the spin
-    /// stable for any step while the law's time constant is a fraction of a second.
+    /// Advances spin, azimuth and generator torque over `dt` under the hydrodynamic torque
+    /// `aero_torque`, held. Over the step the lag relaxes the generator torque towards its law
+    /// by the factor e = exp(−α·dt); both are taken at the step's end (implicit), so that
+    /// ω' = ω + dt/J·(Q − e·τ − (1 − e)·K·ω'|ω'|): a quadratic in ω', stable for any step.
     pub fn advance_spin(&mut self, dt: f64, aero_torque: f64) {
-        let b = self.speed + dt * aero_torque / ROTOR_INERTIA;
-        let c = self.gain * dt / ROTOR_INERTIA;
-        // ω = b − c·ω·|ω|, solved for ω of the sign of b.
+        let e = (-GENERATOR_LAG_RATE * dt).exp();
+        let b = self.speed + dt * (aero_torque - e * self.generator_torque) / ROTOR_INERTIA;
+        let c = (1.0 - e) * self.gain * dt / ROTOR_INERTIA;
+        // ω' = b − c·ω'|ω'|, solved for ω' of the sign of b.
         let root = |b: f64| {
             if c == 0.0 {
                 b
@@ -333,6 +343,7 @@ impl Rotor {
         };
         let next = b.signum() * root(b.abs());
         self.azimuth = (self.azimuth + 0.5 * dt * (self.speed + next)).rem_euclid(2.0 * PI);
+        self.generator_torque = e * self.generator_torque + (1.0 - e) * self.gain * next * next.abs();
         self.speed = next;
     }
 
@@ -397,6 +408,7 @@ mod tests {
         let steady = steady_rotor(&blade, &G, WATER_DENSITY, 1.6, omega, 0.0);
         let mut r = rotor(1.0, torque_gain(TIP_RADIUS));
         r.speed = omega;
+        r.generator_torque = r.gain * omega * omega;
         r.azimuth = 0.3;
         r.settle_wake(&motion(&flow));
         let l = r.loads(&motion(&flow));
@@ -409,6 +421,7 @@ mod tests {
         // and counter-rotating rotors mirror each other.
         let mut other = rotor(-1.0, torque_gain(TIP_RADIUS));
         other.speed = omega;
+        other.generator_torque = r.generator_torque;
         other.azimuth = 0.3;
         other.settle_wake(&motion(&flow));
         let o = other.loads(&motion(&flow));
@@ -458,6 +471,27 @@ mod tests {
             "{tsr:?}"
         );
         assert!(tsr[1] > 7.0 && tsr[1] < 12.0);
+    }
+
+    #[test]
+    fn generator_torque_lags_its_law_by_alpha() {
+        // A rotor held at constant speed by a matching hydrodynamic torque, its generator
+        // starting from zero: τ(t) = Kω²(1 − e^(−αt)), sampled at 0.1 ms steps.
+        let mut r = rotor(1.0, torque_gain(TIP_RADIUS));
+        r.speed = 1.5;
+        let law = r.gain * 1.5 * 1.5;
+        let dt = 1e-4;
+        let mut t = 0.0;
+        while t < 2.0 / GENERATOR_LAG_RATE - 1e-12 {
+            // The hydrodynamic torque that keeps the speed: J·0 = Q − τ at the step's end.
+            let e = (-GENERATOR_LAG_RATE * dt).exp();
+            let next = e * r.generator_torque + (1.0 - e) * law;
+            r.advance_spin(dt, next);
+            t += dt;
+        }
+        let expected = law * (1.0 - (-GENERATOR_LAG_RATE * t).exp());
+        assert!((r.speed - 1.5).abs() < 1e-9);
+        assert!((r.generator_torque - expected).abs() < 1e-3 * law, "{} vs {expected}", r.generator_torque);
     }
 
     #[test]
