@@ -18,6 +18,8 @@ fn parameters() -> Parameters {
         pump_rate: 0.0,
         blade_elements: 15,
         rotor_senses: [1.0, -1.0],
+        current_shear: 0.0,
+        shear_reference_depth: 75.0,
     }
 }
 

@@ -20,6 +20,8 @@ fn parameters(segments: usize) -> Parameters {
         pump_rate: 0.0,
         blade_elements: 15,
         rotor_senses: [1.0, -1.0],
+        current_shear: 0.0,
+        shear_reference_depth: 75.0,
     }
 }
 
@@ -59,7 +61,7 @@ fn main() {
     let top = Vector3::new(500.0, 0.0, 77.0);
     let nodes = Cable::catenary_shape(&props, &anchor, &top, 20).unwrap();
     let mut cable = Cable::new(props, &nodes, 325.0);
-    let flow = Flow { speed: 1.6 };
+    let flow = Flow::uniform(1.6);
     cable.solve_static(&flow, 0.0, 1e-9).unwrap();
     let steps = 30_000;
     let start = Instant::now();

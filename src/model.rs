@@ -47,6 +47,10 @@ pub struct Parameters {
     pub blade_elements: usize,
     /// Spin sense of rotor 1 (starboard) and rotor 2 (port): +1 about body +x, −1 about −x.
     pub rotor_senses: [f64; 2],
+    /// Fall of the mean current speed per metre of depth [1/s] and the depth where the speed
+    /// is `flow_speed` [m].
+    pub current_shear: f64,
+    pub shear_reference_depth: f64,
 }
 
 /// The cable attachment point on the body, body frame [m] (seed Table 1: CAP = [2.72, 0, 2]).
@@ -122,6 +126,8 @@ pub struct Outputs {
     pub cable_shape: [Vector3<f64>; CABLE_SHAPE_POINTS],
     pub wing: WingLoads,
     pub rotors: [RotorOutputs; 2],
+    /// Undisturbed current speed at each hub [m/s].
+    pub hub_flow_speed: [f64; 2],
 }
 
 /// What an engineer reads off one rotor and its generator.
@@ -278,9 +284,11 @@ impl Simulation {
             )
         });
         let mut sim = Simulation {
-            flow: Flow {
-                speed: inputs.flow_speed,
-            },
+            flow: Flow::sheared(
+                inputs.flow_speed,
+                parameters.current_shear,
+                parameters.shear_reference_depth,
+            ),
             parameters,
             inputs,
             options: Options::ALL,
@@ -579,12 +587,18 @@ impl Simulation {
                 let l = self.rotor_loads(self.time, &s);
                 [0, 1].map(|k| RotorOutputs::new(&l[k], self.rotors[k].speed))
             },
+            hub_flow_speed: HUBS.map(|h| {
+                let p = s.position + s.attitude * h;
+                self.flow.velocity(&p, self.time).norm()
+            }),
         }
     }
 }
 
 fn validate(p: &Parameters) -> Result<(), String> {
     let finite = [
+        p.current_shear,
+        p.shear_reference_depth,
         p.solver_step,
         p.initial_depth,
         p.cable_length,

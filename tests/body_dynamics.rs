@@ -37,6 +37,8 @@ fn simulation(fills: (f64, f64), flow: f64, step: f64) -> Simulation {
         pump_rate: 0.0,
         blade_elements: 15,
         rotor_senses: [1.0, -1.0],
+        current_shear: 0.0,
+        shear_reference_depth: 75.0,
     };
     let i = Inputs {
         flow_speed: flow,

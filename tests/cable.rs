@@ -11,7 +11,7 @@ use std::f64::consts::PI;
 const SEABED: f64 = 325.0;
 
 fn still() -> Flow {
-    Flow { speed: 0.0 }
+    Flow::uniform(0.0)
 }
 
 /// A cable of `n` segments from the anchor to `top`, settled under `flow`.
@@ -65,7 +65,7 @@ fn static_shape_matches_the_elastic_catenary_with_seabed_contact() {
 #[test]
 fn top_tension_converges_with_segments() {
     let top = Vector3::new(500.0, 0.0, 77.0);
-    let flow = Flow { speed: 1.6 };
+    let flow = Flow::uniform(1.6);
     let tension: Vec<f64> = [10, 20, 40, 80]
         .iter()
         .map(|&n| {
@@ -193,6 +193,8 @@ fn parameters(n: usize, equilibrium: bool) -> Parameters {
         pump_rate: 0.0,
         blade_elements: 15,
         rotor_senses: [1.0, -1.0],
+        current_shear: 0.0,
+        shear_reference_depth: 75.0,
     }
 }
 

@@ -46,6 +46,8 @@ impl Values {
             pump_rate: self.get(PUMP_RATE),
             blade_elements: self.get(BLADE_ELEMENTS) as usize,
             rotor_senses: [self.get(ROTOR_SENSE_1), self.get(ROTOR_SENSE_2)],
+            current_shear: self.get(CURRENT_SHEAR),
+            shear_reference_depth: self.get(SHEAR_REFERENCE_DEPTH),
         }
     }
 
@@ -92,6 +94,7 @@ impl Values {
             self.set(CT_1 + k, r.ct);
             self.set(ROOT_FLAP_MOMENT_1 + k, r.root_flap);
             self.set(ROOT_EDGE_MOMENT_1 + k, r.root_edge);
+            self.set(HUB_FLOW_SPEED_1 + k, o.hub_flow_speed[k]);
         }
         for (k, p) in o.cable_shape.iter().enumerate() {
             self.set(CABLE_X + k, p.x);
@@ -111,6 +114,8 @@ const CABLE_LENGTH: usize = slot(vr::CABLE_LENGTH);
 const SEABED_DEPTH: usize = slot(vr::SEABED_DEPTH);
 const START_AT_EQUILIBRIUM: usize = slot(vr::START_AT_EQUILIBRIUM);
 const PUMP_RATE: usize = slot(vr::PUMP_RATE);
+const CURRENT_SHEAR: usize = slot(vr::CURRENT_SHEAR);
+const SHEAR_REFERENCE_DEPTH: usize = slot(vr::SHEAR_REFERENCE_DEPTH);
 const BLADE_ELEMENTS: usize = slot(vr::BLADE_ELEMENTS);
 const ROTOR_SENSE_1: usize = slot(vr::ROTOR_SENSE_1);
 const ROTOR_SENSE_2: usize = slot(vr::ROTOR_SENSE_2);
@@ -148,6 +153,7 @@ const CP_1: usize = slot(vr::CP_1);
 const CT_1: usize = slot(vr::CT_1);
 const ROOT_FLAP_MOMENT_1: usize = slot(vr::ROOT_FLAP_MOMENT_1);
 const ROOT_EDGE_MOMENT_1: usize = slot(vr::ROOT_EDGE_MOMENT_1);
+const HUB_FLOW_SPEED_1: usize = slot(vr::HUB_FLOW_SPEED_1);
 const _: () = {
     assert!(slot(vr::POWER_2) == POWER_1 + 1);
     assert!(slot(vr::THRUST_2) == THRUST_1 + 1);
@@ -159,6 +165,7 @@ const _: () = {
     assert!(slot(vr::CT_2) == CT_1 + 1);
     assert!(slot(vr::ROOT_FLAP_MOMENT_2) == ROOT_FLAP_MOMENT_1 + 1);
     assert!(slot(vr::ROOT_EDGE_MOMENT_2) == ROOT_EDGE_MOMENT_1 + 1);
+    assert!(slot(vr::HUB_FLOW_SPEED_2) == HUB_FLOW_SPEED_1 + 1);
 };
 // The generated table lists each row with a count as consecutive variables.
 const CABLE_X: usize = slot(vr::CABLE_X_0);

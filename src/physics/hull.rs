@@ -282,7 +282,7 @@ mod tests {
         let hull = Hull::baseline();
         let rot =
             crate::physics::frames::body_to_earth(&crate::physics::frames::attitude(0.0, 0.0, 0.0));
-        let still = Flow { speed: 0.0 };
+        let still = Flow::uniform(0.0);
         let up = hull.drag(&BodyMotion {
             position: Vector3::new(0.0, 0.0, 80.0),
             rot,

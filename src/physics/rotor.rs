@@ -6,8 +6,9 @@
 //! speed through the rotor plane (along the flow, −x of the body), V_y its speed across the blade
 //! against the direction of rotation — plus the induced velocity of its wake. The induced
 //! velocity is a state: Øye's filters (`dynamic_wake`) drive it towards the quasi-steady BEM
-//! solution for the element's own inflow (`bem::solve_element_near`), with Glauert's skew
-//! correction when the disc is misaligned. The loads at any instant need no iteration: they
+//! solution for the element's own inflow (`bem::solve_element_near`); Glauert's skew
+//! correction, a distribution over the disc, scales its axial part by the blade's present
+//! azimuth when the disc is misaligned. The loads at any instant need no iteration: they
 //! follow from the kinematics and the current induced velocity.
 //!
 //! Generator (REFERENCE.md §2, FAU `controller_v2.m`): its torque follows the law K·ω·|ω|
@@ -61,9 +62,11 @@ pub struct Rotor {
     wake: Vec<WakeElement>,
     /// Each element's last inflow angle, the next solve's warm start [rad].
     phi: Vec<f64>,
+    /// The disc's mean axial induction at the last wake update.
+    a_mean: f64,
     /// Room for the quasi-steady targets, so that an update allocates nothing.
     #[serde(skip)]
-    scratch: Vec<(Vector2<f64>, f64)>,
+    scratch: Vec<Vector2<f64>>,
 }
 
 /// What a rotor does at one instant.
@@ -127,7 +130,8 @@ impl Rotor {
             generator_torque: 0.0,
             wake: vec![WakeElement::default(); n],
             phi: vec![0.3; n],
-            scratch: vec![(Vector2::zeros(), 0.0); n],
+            a_mean: 0.0,
+            scratch: vec![Vector2::zeros(); n],
         }
     }
 
@@ -140,7 +144,7 @@ impl Rotor {
                 self.wake.len()
             ));
         }
-        self.scratch = vec![(Vector2::zeros(), 0.0); n];
+        self.scratch = vec![Vector2::zeros(); n];
         self.blade = blade;
         Ok(())
     }
@@ -226,7 +230,7 @@ impl Rotor {
         &mut self,
         motion: &BodyMotion,
         warm: bool,
-        mut out: impl FnMut(usize, Vector2<f64>, f64),
+        mut out: impl FnMut(usize, Vector2<f64>),
     ) -> (f64, f64) {
         let (mut a_sum, mut v_sum, mut w_sum) = (0.0, 0.0, 0.0);
         let geometry = self.geometry;
@@ -236,7 +240,7 @@ impl Rotor {
             w_sum += weight;
             v_sum += weight * f.vx;
             if f.vx <= 0.0 || f.vy <= 0.0 {
-                out(j, Vector2::zeros(), f.cos_downwind);
+                out(j, Vector2::zeros());
                 return;
             }
             let s: ElementState = if warm {
@@ -246,7 +250,7 @@ impl Rotor {
             };
             phi[j] = s.phi;
             a_sum += weight * s.a;
-            out(j, Vector2::new(-s.a * f.vx, s.a_prime * f.vy), f.cos_downwind);
+            out(j, Vector2::new(-s.a * f.vx, s.a_prime * f.vy));
         });
         self.phi = phi;
         (a_sum / w_sum, v_sum / w_sum)
@@ -270,21 +274,27 @@ impl Rotor {
         mut f: impl FnMut(&mut WakeElement, Vector2<f64>, f64, f64),
         warm: bool,
     ) {
-        let gamma = self.misalignment(motion);
         // The filters' time constant needs the whole disc's mean induction first.
         let mut targets = std::mem::take(&mut self.scratch);
-        let (a_mean, v0) = self.quasi_steady(motion, warm, |j, w, cos_d| targets[j] = (w, cos_d));
-        let tau1 = dynamic_wake::tau1(a_mean, self.geometry.tip, v0);
+        let (a_mean, v0) = self.quasi_steady(motion, warm, |j, w| targets[j] = w);
+        self.a_mean = a_mean;
         let n = self.blade.len();
-        for (j, (w, cos_d)) in targets.iter().enumerate() {
+        if !warm {
+            // A settled wake is the rotating steady state: the filters pass little of what a
+            // blade meets once per turn (shear, misalignment), so each radius takes the mean
+            // over the blades, which cancels any once-per-turn part exactly for three blades.
+            let b = self.geometry.blades;
+            for i in 0..n {
+                let mean = (0..b).map(|k| targets[k * n + i]).sum::<Vector2<f64>>() / b as f64;
+                for k in 0..b {
+                    targets[k * n + i] = mean;
+                }
+            }
+        }
+        let tau1 = dynamic_wake::tau1(a_mean, self.geometry.tip, v0);
+        for (j, w) in targets.iter().enumerate() {
             let r = self.blade[j % n].radius / self.geometry.tip;
-            let skew = dynamic_wake::skew_factor(r, *cos_d, gamma, a_mean);
-            f(
-                &mut self.wake[j],
-                Vector2::new(w.x * skew, w.y),
-                tau1,
-                dynamic_wake::tau2(tau1, r),
-            );
+            f(&mut self.wake[j], *w, tau1, dynamic_wake::tau2(tau1, r));
         }
         self.scratch = targets;
     }
@@ -295,12 +305,16 @@ impl Rotor {
         let hub = self.geometry.hub;
         let mut out = RotorLoads::default();
         let mut weights = 0.0;
+        let gamma = self.misalignment(motion);
+        let tip = self.geometry.tip;
         self.each_element(motion, |k, j, e, f| {
             let weight = e.radius * e.width;
             weights += weight;
             out.inflow += weight * f.vx;
             let w = self.wake[j].induced;
-            let (vx, vy) = (f.vx + w.x, f.vy + w.y);
+            // Glauert's skew acts on the disc, so it follows the blade's present azimuth.
+            let skew = dynamic_wake::skew_factor(e.radius / tip, f.cos_downwind, gamma, self.a_mean);
+            let (vx, vy) = (f.vx + w.x * skew, f.vy + w.y);
             if f.vx <= 0.0 || f.vy <= 0.0 {
                 return;
             }
@@ -384,7 +398,7 @@ mod tests {
 
     /// Spins a rotor on a body held still until its speed settles; returns the speed.
     fn settle(flow_speed: f64, gain: f64) -> f64 {
-        let flow = Flow { speed: flow_speed };
+        let flow = Flow::uniform(flow_speed);
         let m = motion(&flow);
         let mut r = rotor(1.0, gain);
         r.speed = 0.5 * flow_speed;
@@ -402,7 +416,7 @@ mod tests {
     fn aligned_rotor_with_a_settled_wake_matches_the_steady_bem() {
         // In a uniform axial stream every blade sees the same inflow, so the sum over blades is
         // the steady BEM of the annuli.
-        let flow = Flow { speed: 1.6 };
+        let flow = Flow::uniform(1.6);
         let omega = 9.0 * 1.6 / TIP_RADIUS;
         let blade = fau_20m_blade(15).unwrap();
         let steady = steady_rotor(&blade, &G, WATER_DENSITY, 1.6, omega, 0.0);
@@ -502,8 +516,8 @@ mod tests {
         let omega = 9.0 * 1.6 / TIP_RADIUS;
         let mut r = rotor(1.0, 0.0);
         r.speed = omega;
-        r.settle_wake(&motion(&Flow { speed: 1.6 }));
-        let after = Flow { speed: 1.8 };
+        r.settle_wake(&motion(&Flow::uniform(1.6)));
+        let after = Flow::uniform(1.8);
         let m = motion(&after);
         let dt = 0.02;
         let mut thrust = Vec::new();
@@ -518,7 +532,7 @@ mod tests {
         // Disc-mean induction of the settled new state, for τ1.
         let mut settled = rotor(1.0, 0.0);
         settled.speed = omega;
-        let (a_mean, v0) = settled.quasi_steady(&m, false, |_, _, _| {});
+        let (a_mean, v0) = settled.quasi_steady(&m, false, |_, _| {});
         let tau1 = dynamic_wake::tau1(a_mean, TIP_RADIUS, v0);
         let at = |t: f64| thrust[(t / dt) as usize - 1] - last;
         let (t0, t1) = (3.0 * tau1, 5.0 * tau1);

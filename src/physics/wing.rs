@@ -133,7 +133,7 @@ mod tests {
     #[test]
     fn level_wing_in_the_current_sees_its_static_pitch_and_lifts() {
         let rot = frames::body_to_earth(&frames::attitude(0.0, 0.0, 0.0));
-        let flow = Flow { speed: 1.6 };
+        let flow = Flow::uniform(1.6);
         let l = at_rest(rot, Vector3::zeros(), &flow);
         assert!((l.angle_of_attack - WING_PITCH).abs() < 1e-12);
         // Lift up (−z in the level body), drag aft (−x: the water flows towards the tail).
@@ -146,7 +146,7 @@ mod tests {
 
     #[test]
     fn pitching_the_body_nose_up_raises_the_angle_of_attack() {
-        let flow = Flow { speed: 1.6 };
+        let flow = Flow::uniform(1.6);
         let at = |pitch: f64| {
             let rot = frames::body_to_earth(&frames::attitude(0.0, pitch, 0.0));
             at_rest(rot, Vector3::zeros(), &flow)
