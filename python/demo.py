@@ -18,10 +18,25 @@ from fmpy.util import write_csv  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 
-# Outputs plotted when the FMU has them, in panel order; outputs added later (power, cable tensions)
-# join by name. Depth is positive down, so its axis is inverted to show the body going down.
-PANELS = ["depth", "pitch", "x", "net_buoyancy"]
-LATER_PANELS = ("power", "tension", "rotor_speed")
+# Panels in order, each the outputs drawn on one axis (in their display units: kW, rpm, kN, deg);
+# a panel is drawn when the FMU has any of its outputs. Depth is positive down, so its axis is
+# inverted to show the body going down.
+PANELS = [
+    ["depth"],
+    ["pitch"],
+    ["x"],
+    ["net_buoyancy"],
+    ["power", "power_1", "power_2"],
+    ["rotor_speed_1", "rotor_speed_2"],
+    ["cable_tension_top", "cable_tension_anchor"],
+]
+# (title, axis label) of the panels of several outputs, by their first output.
+PANEL_TITLES = {
+    "power": ("Electrical power: both generators, generator 1 (starboard), generator 2 (port)", "power"),
+    "rotor_speed_1": ("Rotor spin rates, each positive in its own sense: 1 (starboard), 2 (port)", "rotor speed"),
+    "cable_tension_top": ("Cable tension at the body (top) and at the anchor", "tension"),
+}
+LINE_STYLES = ["-", "--", ":"]
 INVERTED = {"depth"}
 
 
@@ -82,37 +97,42 @@ def plot_cable(ax, result, variables):
 
 
 def plot(result, model_description, variables, path):
-    names = [n for n in PANELS if n in variables]
-    names += [n for n in variables if n not in names and any(key in n for key in LATER_PANELS)]
+    panels = [[n for n in members if n in variables] for members in PANELS]
+    panels = [members for members in panels if members]
     cable = "cable_x_0" in variables
-    rows = len(names) + (1 if cable else 0)
+    rows = len(panels) + (1 if cable else 0)
     fig, axes = plt.subplots(rows, 1, figsize=(9, 2.3 * rows), squeeze=False)
     time_min = result["time"] / 60.0
-    for ax in axes[1 : len(names), 0]:
+    for ax in axes[1 : len(panels), 0]:
         ax.sharex(axes[0, 0])
-    for ax, name in zip(axes[:, 0], names):
-        label, factor, offset = display(model_description, variables[name])
-        values = result[name] * factor + offset
-        ax.plot(time_min, values)
-        ax.set_ylabel(f"{name} [{label}]" if label and label != "1" else name)
+    for ax, members in zip(axes[:, 0], panels):
+        first = members[0]
+        label, factor, offset = display(model_description, variables[first])
+        low, high = float("inf"), float("-inf")
+        for name, style in zip(members, LINE_STYLES):
+            values = result[name] * factor + offset
+            ax.plot(time_min, values, style, label=name)
+            low, high = min(low, float(values.min())), max(high, float(values.max()))
+        title, quantity = PANEL_TITLES.get(first, (short(variables[first].description), first))
+        ax.set_ylabel(f"{quantity} [{label}]" if label and label != "1" else quantity)
+        if len(members) > 1:
+            ax.legend(fontsize=8, loc="best")
         ax.grid(True, alpha=0.3)
         # Absolute tick labels, and no zooming into round-off: a near-constant signal looks flat.
         ax.ticklabel_format(axis="y", useOffset=False)
-        low, high = float(values.min()), float(values.max())
         min_span = 1e-3 * max(abs(low), abs(high), 1e-9)
         if high - low < min_span:
             middle = 0.5 * (low + high)
             ax.set_ylim(middle - min_span, middle + min_span)
-        title = short(variables[name].description)
-        if name in INVERTED:
+        if first in INVERTED:
             ax.invert_yaxis()
             title += " (axis points down)"
         ax.set_title(title, fontsize=9)
-    axes[len(names) - 1, 0].set_xlabel("time [min]")
+    axes[len(panels) - 1, 0].set_xlabel("time [min]")
     if cable:
         plot_cable(axes[-1, 0], result, variables)
     fig.suptitle(model_description.modelName)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0.0, 0.0, 1.0, 1.0 - 0.3 / fig.get_figheight()))
     fig.savefig(path, dpi=110)
     plt.close(fig)
 

@@ -627,8 +627,8 @@ fn validate(p: &Parameters) -> Result<(), String> {
     }
     if p.rotor_senses.iter().any(|s| s.abs() != 1.0) {
         return Err(format!(
-            "rotor senses must be +1 or -1, got {:?}",
-            p.rotor_senses
+            "rotor_sense_1 and rotor_sense_2 must be +1 or -1, got {} and {}",
+            p.rotor_senses[0], p.rotor_senses[1]
         ));
     }
     if !CABLE_SEGMENTS.contains(&p.cable_segments) {

@@ -59,12 +59,13 @@ def test_non_finite_lengths_refused(new_slave, vr, log_categories):
 
 
 def test_no_equilibrium_falls_back_with_a_warning(new_slave, vr):
-    # Heavier than water (both tanks full) and without rotors or wing yet, nothing holds the
-    # turbine up: the static start cannot exist, so the FMU says so and starts at initial_depth.
+    # Heavier than water (both tanks full) in still water, nothing holds the turbine up — no
+    # wing lift, no thrust: the static start cannot exist, so the FMU says so and starts at
+    # initial_depth.
     slave = new_slave("heavy")
     before = len(LOG)
     slave.setupExperiment(startTime=0.0)
-    slave.setReal([vr["fill_fore"], vr["fill_aft"]], [1.0, 1.0])
+    slave.setReal([vr["fill_fore"], vr["fill_aft"], vr["flow_speed"]], [1.0, 1.0, 0.0])
     slave.enterInitializationMode()
     slave.exitInitializationMode()
     warnings = [r for r in LOG[before:] if r.instance == "heavy" and r.status == 1]
