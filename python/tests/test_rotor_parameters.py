@@ -15,10 +15,12 @@ def test_zero_rotor_sense_refused_at_initialization(new_slave, vr, log_categorie
     # 0 lies within [min, max] = [-1, 1], so the call itself accepts it ...
     slave.setInteger([vr[name]], [0])
     slave.enterInitializationMode()
-    # ... and building the model refuses it, saying why. (Until then every getter in
-    # Initialization Mode fails with the same reason, as with any parameter set that cannot
-    # build a model, so the 0 itself is not read back here.)
+    # ... reads back as set (parameters need no model) ...
+    assert slave.getInteger([vr[name]]) == [0]
+    # ... and building the model refuses it, saying why: reading an output, and leaving
+    # Initialization Mode.
     before = len(LOG)
+    expect_error(lambda: slave.getReal([vr["depth"]]), "no_sense", log_categories)
     expect_error(slave.exitInitializationMode, "no_sense", log_categories)
     errors = [r for r in LOG[before:] if r.instance == "no_sense" and r.status == 3]
     assert any("sense" in r.message for r in errors), errors

@@ -98,10 +98,13 @@ impl Instance {
 
     /// Reads variables of type `ty` as f64.
     pub fn get(&mut self, ty: VarType, vrs: &[u32], out: &mut [f64]) -> Result<Status, String> {
+        let mut outputs = false;
         for &vr in vrs {
-            self.variable(vr, ty)?;
+            outputs |= self.variable(vr, ty)?.1.causality == Causality::Output;
         }
-        if self.core.state == State::InitializationMode {
+        // Only outputs need the model built: parameters and inputs read back as set, even
+        // while another parameter is still invalid.
+        if outputs && self.core.state == State::InitializationMode {
             self.prepare()?;
         }
         for (o, &vr) in out.iter_mut().zip(vrs) {
