@@ -20,6 +20,7 @@ use crate::physics::rigid_body::{self, gyroscopic_moment, BodyState, BodyVector}
 use crate::physics::rotor::{torque_gain, Rotor, RotorLoads};
 use crate::physics::rotor_blade::{fau_20m_blade, BladeElement, HUB_RADIUS, TIP_RADIUS};
 use crate::physics::tank::BallastTank;
+use crate::physics::turbulence::TurbulenceSpec;
 use crate::physics::wing::{Wing, WingLoads};
 use crate::physics::wrench::Wrench;
 use nalgebra::{UnitQuaternion, Vector3};
@@ -51,6 +52,9 @@ pub struct Parameters {
     /// is `flow_speed` [m].
     pub current_shear: f64,
     pub shear_reference_depth: f64,
+    /// FAU three-component turbulence intensity (0 for none) and the seed of its field.
+    pub turbulence_intensity: f64,
+    pub turbulence_seed: u64,
 }
 
 /// The cable attachment point on the body, body frame [m] (seed Table 1: CAP = [2.72, 0, 2]).
@@ -315,7 +319,32 @@ impl Simulation {
             sim.set_body(&body);
             crate::equilibrium::settle(&mut sim, false)?;
         }
+        sim.start_turbulence()?;
         Ok((sim, warning))
+    }
+
+    /// Turbulence joins after the static start, which balances the mean flow: the field is
+    /// generated for the mean speed at the start hub depth, centred there and frozen from the
+    /// body's start position. Without a mean current there is nothing to scale it by.
+    fn start_turbulence(&mut self) -> Result<(), String> {
+        let p = &self.parameters;
+        if p.turbulence_intensity <= 0.0 {
+            return Ok(());
+        }
+        let b = self.body();
+        let centre_depth = b.position.z + HUB_DEPTH;
+        let mean_speed = self.flow.mean_speed(centre_depth);
+        if mean_speed <= 0.0 {
+            return Ok(());
+        }
+        let spec = TurbulenceSpec {
+            intensity: p.turbulence_intensity,
+            seed: p.turbulence_seed,
+            mean_speed,
+            x0: b.position.x,
+            centre_depth,
+        };
+        self.flow.set_turbulence(spec)
     }
 
     pub fn time(&self) -> f64 {
@@ -497,7 +526,7 @@ impl Simulation {
         for r in &mut self.rotors {
             r.attach_blade(blade.clone())?;
         }
-        Ok(())
+        self.flow.restore_turbulence()
     }
 
     /// Loads on the body without the rotors, body frame, about the origin.
@@ -596,6 +625,12 @@ impl Simulation {
 }
 
 fn validate(p: &Parameters) -> Result<(), String> {
+    if !(p.turbulence_intensity.is_finite() && (0.0..=1.0).contains(&p.turbulence_intensity)) {
+        return Err(format!(
+            "turbulence_intensity must lie in [0, 1], got {}",
+            p.turbulence_intensity
+        ));
+    }
     let finite = [
         p.current_shear,
         p.shear_reference_depth,

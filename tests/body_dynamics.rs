@@ -39,6 +39,8 @@ fn simulation(fills: (f64, f64), flow: f64, step: f64) -> Simulation {
         rotor_senses: [1.0, -1.0],
         current_shear: 0.0,
         shear_reference_depth: 75.0,
+        turbulence_intensity: 0.0,
+        turbulence_seed: 1,
     };
     let i = Inputs {
         flow_speed: flow,

@@ -195,6 +195,8 @@ fn parameters(n: usize, equilibrium: bool) -> Parameters {
         rotor_senses: [1.0, -1.0],
         current_shear: 0.0,
         shear_reference_depth: 75.0,
+        turbulence_intensity: 0.0,
+        turbulence_seed: 1,
     }
 }
 

@@ -56,3 +56,49 @@ fn sheared_equilibrium_sits_where_the_profile_says() {
     assert!(start.hub_flow_speed[0] < 1.6);
 }
 
+
+fn turbulent(seed: u64) -> Simulation {
+    let mut p = Values::start().parameters();
+    p.turbulence_intensity = 0.1;
+    p.turbulence_seed = seed;
+    Simulation::new(p, Values::start().inputs(), 0.0).unwrap().0
+}
+
+/// Depth, pitch and total power every second for `seconds`.
+fn record(sim: &mut Simulation, seconds: usize) -> Vec<[f64; 3]> {
+    (0..seconds)
+        .map(|_| {
+            sim.advance(1.0).unwrap();
+            let o = sim.outputs();
+            [o.depth, o.pitch, o.rotors[0].power + o.rotors[1].power]
+        })
+        .collect()
+}
+
+#[test]
+fn a_seed_fixes_the_turbulent_run_and_another_seed_changes_it() {
+    let a = record(&mut turbulent(7), 60);
+    let b = record(&mut turbulent(7), 60);
+    let c = record(&mut turbulent(8), 60);
+    assert_eq!(a, b, "same seed, same run, bit for bit");
+    let power_difference = (a[59][2] - c[59][2]).abs();
+    assert!(power_difference > 1e3, "seed 8 vs 7: {power_difference} W");
+    // And the field does reach the rotors: the power fluctuates.
+    let p: Vec<f64> = a.iter().map(|r| r[2]).collect();
+    let (lo, hi) = p.iter().fold((f64::MAX, f64::MIN), |(l, h), &x| (l.min(x), h.max(x)));
+    // (measured: 4.9 % of the top value within this first minute)
+    assert!(hi - lo > 0.02 * hi, "power range {lo}..{hi} W");
+}
+
+#[test]
+fn a_stored_turbulent_run_resumes_bit_for_bit() {
+    // What an FMU state holds: the simulation serialised, the field named by its spec and
+    // regenerated on reading.
+    let mut sim = turbulent(3);
+    record(&mut sim, 30);
+    let blob = postcard::to_stdvec(&sim).unwrap();
+    let mut restored: Simulation = postcard::from_bytes(&blob).unwrap();
+    restored.restore_tables().unwrap();
+    assert!(blob.len() < 100_000, "the state carries the spec, not the field: {} B", blob.len());
+    assert_eq!(record(&mut sim, 30), record(&mut restored, 30));
+}

@@ -48,6 +48,8 @@ impl Values {
             rotor_senses: [self.get(ROTOR_SENSE_1), self.get(ROTOR_SENSE_2)],
             current_shear: self.get(CURRENT_SHEAR),
             shear_reference_depth: self.get(SHEAR_REFERENCE_DEPTH),
+            turbulence_intensity: self.get(TURBULENCE_INTENSITY),
+            turbulence_seed: self.get(TURBULENCE_SEED) as u64,
         }
     }
 
@@ -116,6 +118,8 @@ const START_AT_EQUILIBRIUM: usize = slot(vr::START_AT_EQUILIBRIUM);
 const PUMP_RATE: usize = slot(vr::PUMP_RATE);
 const CURRENT_SHEAR: usize = slot(vr::CURRENT_SHEAR);
 const SHEAR_REFERENCE_DEPTH: usize = slot(vr::SHEAR_REFERENCE_DEPTH);
+const TURBULENCE_INTENSITY: usize = slot(vr::TURBULENCE_INTENSITY);
+const TURBULENCE_SEED: usize = slot(vr::TURBULENCE_SEED);
 const BLADE_ELEMENTS: usize = slot(vr::BLADE_ELEMENTS);
 const ROTOR_SENSE_1: usize = slot(vr::ROTOR_SENSE_1);
 const ROTOR_SENSE_2: usize = slot(vr::ROTOR_SENSE_2);

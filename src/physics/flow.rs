@@ -6,8 +6,10 @@
 //! depth d_ref. Turbulence, when present, adds a frozen fluctuation field scaled by the local
 //! mean speed (`turbulence.rs`).
 
+use super::turbulence::{TurbulenceField, TurbulenceSpec};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
+use std::sync::Arc;
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Flow {
@@ -16,6 +18,11 @@ pub struct Flow {
     /// Fall of the mean speed per metre of depth [1/s].
     pub shear: f64,
     pub reference_depth: f64,
+    /// What the turbulence field was generated for; an FMU state stores this, not the field.
+    turbulence_spec: Option<TurbulenceSpec>,
+    /// Rebuilt from its spec after an FMU state is read; shared by the copies of one run.
+    #[serde(skip)]
+    turbulence: Option<Arc<TurbulenceField>>,
 }
 
 impl Flow {
@@ -25,6 +32,8 @@ impl Flow {
             speed,
             shear: 0.0,
             reference_depth: 0.0,
+            turbulence_spec: None,
+            turbulence: None,
         }
     }
 
@@ -33,7 +42,29 @@ impl Flow {
             speed,
             shear,
             reference_depth,
+            turbulence_spec: None,
+            turbulence: None,
         }
+    }
+
+    /// Adds the turbulence field of `spec` (generated here, 60–90 ms for the default grid).
+    pub fn set_turbulence(&mut self, spec: TurbulenceSpec) -> Result<(), String> {
+        self.turbulence = Some(Arc::new(TurbulenceField::generate(&spec)?));
+        self.turbulence_spec = Some(spec);
+        Ok(())
+    }
+
+    /// Regenerates the field an FMU state names but does not carry.
+    pub fn restore_turbulence(&mut self) -> Result<(), String> {
+        self.turbulence = match &self.turbulence_spec {
+            Some(spec) => Some(Arc::new(TurbulenceField::generate(spec)?)),
+            None => None,
+        };
+        Ok(())
+    }
+
+    pub fn turbulence(&self) -> Option<&TurbulenceField> {
+        self.turbulence.as_deref()
     }
 
     /// Mean speed at depth `depth` [m/s].
@@ -45,8 +76,14 @@ impl Flow {
     /// Undisturbed water velocity in the earth frame at `position` (earth frame) and `time`.
     #[inline]
     pub fn velocity(&self, position: &Vector3<f64>, time: f64) -> Vector3<f64> {
-        let _ = time;
-        Vector3::new(self.mean_speed(position.z), 0.0, 0.0)
+        let u = self.mean_speed(position.z);
+        match &self.turbulence {
+            None => Vector3::new(u, 0.0, 0.0),
+            Some(field) => {
+                let d = field.sample(position, time) * u;
+                Vector3::new(u + d.x, d.y, d.z)
+            }
+        }
     }
 }
 

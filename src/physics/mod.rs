@@ -30,5 +30,6 @@ pub mod rigid_body;
 pub mod rotor;
 pub mod rotor_blade;
 pub mod tank;
+pub mod turbulence;
 pub mod wing;
 pub mod wrench;

@@ -3,7 +3,11 @@
 use crate::{exec, root, setup, target_dir, Result};
 use std::process::Command;
 
-pub fn run() -> Result {
+/// `starts` are NAME=VALUE start values for the FMU's inputs and parameters.
+pub fn run(starts: &[String]) -> Result {
+    if let Some(bad) = starts.iter().find(|s| !s.contains('=')) {
+        return Err(format!("demo arguments are NAME=VALUE start values, got {bad:?}"));
+    }
     setup::run()?;
     let fmu = crate::fmu::run()?;
     let out = target_dir().join("demo");
@@ -16,6 +20,7 @@ pub fn run() -> Result {
             .arg("--fmu")
             .arg(&fmu)
             .arg("--out")
-            .arg(&out),
+            .arg(&out)
+            .args(starts.iter().flat_map(|s| ["--start", s.as_str()])),
     )
 }

@@ -20,7 +20,8 @@ const USAGE: &str = "usage: cargo xtask <command>
 commands:
   fmu     build the release library and package target/fmu/DualRotorOCT.fmu
   setup   install libclang if needed and create the Python venv .venv
-  demo    setup + fmu, then simulate the default scenario into target/demo/
+  demo    setup + fmu, then simulate the default scenario into target/demo/;
+          NAME=VALUE arguments set start values (e.g. turbulence_intensity=0.1)
   test    setup + fmu, then cargo test --workspace and pytest python/tests
   bench   real-time factors of the model and the cable's cost (release build)";
 
@@ -29,7 +30,7 @@ fn main() -> ExitCode {
     let result = match args.first().map(String::as_str) {
         Some("fmu") => fmu::run().map(|path| println!("{}", path.display())),
         Some("setup") => setup::run(),
-        Some("demo") => demo::run(),
+        Some("demo") => demo::run(&args[1..]),
         Some("test") => test::run(),
         Some("bench") => bench::run(),
         Some("-h" | "--help" | "help") => {

@@ -1,0 +1,70 @@
+"""Turbulence through the FMU (FAU three-component TI, f^-5/3 spectrum, Veers coherence): the
+power fluctuates at TI 10 %, its mean follows the cube of the mean hub speed the run met, a run
+at TI 37 % stays finite for 20 minutes, and a serialized turbulent state resumes bit for bit."""
+
+import math
+
+import numpy as np
+import pytest
+
+from conftest import advance
+
+
+def start(new_slave, vr, name, intensity, seed=1):
+    slave = new_slave(name)
+    slave.setupExperiment(startTime=0.0)
+    slave.setReal([vr["turbulence_intensity"]], [intensity])
+    slave.setInteger([vr["turbulence_seed"]], [seed])
+    slave.enterInitializationMode()
+    slave.exitInitializationMode()
+    return slave
+
+
+@pytest.fixture
+def laminar_power(new_slave, vr):
+    slave = start(new_slave, vr, "laminar", 0.0)
+    return slave.getReal([vr["power"]])[0]
+
+
+@pytest.mark.parametrize("intensity", [0.10, 0.20])
+def test_power_fluctuates_and_its_mean_follows_the_mean_hub_speed(new_slave, vr, laminar_power, intensity):
+    slave = start(new_slave, vr, f"ti{intensity}", intensity)
+    names = ["power", "power_1", "hub_flow_speed_1", "hub_flow_speed_2"]
+    rows = np.array(advance(slave, 0.0, 1200.0, 1.0, [vr[n] for n in names]))[120:]
+    power, hub = rows[:, 0], 0.5 * (rows[:, 2] + rows[:, 3])
+    ratio = power.std() / power.mean()
+    expected = laminar_power * np.mean((hub / 1.6) ** 3)
+    print(
+        f"TI {intensity:.0%}: power {power.mean() / 1e3:.1f} ± {power.std() / 1e3:.1f} kW "
+        f"(std/mean {ratio:.3f}), laminar {laminar_power / 1e3:.1f} kW, "
+        f"cube of the hub speed {expected / 1e3:.1f} kW, hub speed {hub.mean():.3f} ± {hub.std():.3f} m/s"
+    )
+    assert ratio > 0.3 * intensity, f"std/mean {ratio}"
+    # The rotors turn what the flow brings: the mean power is the laminar power scaled by the
+    # mean cube of the speed they met, less what the rotors lose off their design point in the
+    # gusts (their inertia lags the torque law; the body pitches) — a loss that grows with the
+    # intensity (measured: 1.4 % at TI 10 %, 5.7 % at 20 %).
+    assert expected * (1 - 0.4 * intensity) < power.mean() < expected * 1.01
+    assert abs(power.mean() - laminar_power) < 0.25 * laminar_power
+
+
+def test_strong_turbulence_stays_finite_for_twenty_minutes(new_slave, vr, outputs, output_vrs):
+    slave = start(new_slave, vr, "ti37", 0.37)
+    rows = advance(slave, 0.0, 1200.0, 1.0, output_vrs)
+    for name, column in zip(outputs, zip(*rows)):
+        assert all(math.isfinite(v) for v in column), name
+    power = np.array([r[outputs.index("power")] for r in rows])[120:]
+    print(f"TI 37%: power {power.mean() / 1e3:.1f} ± {power.std() / 1e3:.1f} kW (std/mean {power.std() / power.mean():.3f})")
+
+
+def test_serialized_turbulent_state_resumes_bit_for_bit(new_slave, vr, output_vrs):
+    slave = start(new_slave, vr, "resume", 0.10, seed=5)
+    advance(slave, 0.0, 60.0, 1.0)
+    blob = slave.serializeFMUstate(slave.getFMUstate())
+    first = advance(slave, 60.0, 120.0, 0.5, output_vrs)
+    # Into another instance: the field is regenerated from the stored spec.
+    other = start(new_slave, vr, "resumed", 0.0)
+    other.setFMUstate(other.deSerializeFMUstate(blob))
+    second = advance(other, 60.0, 120.0, 0.5, output_vrs)
+    assert second == first
+    assert len(blob) < 100_000
