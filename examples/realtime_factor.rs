@@ -1,6 +1,7 @@
 //! Real-time factors of the model, run by `cargo xtask bench`: simulated seconds per wall-clock
-//! second for the whole model (body and cable) at several cable resolutions, the cost of the
-//! static start, and the cable's own cost per simulated second. Wall-clock figures: run on a quiet
+//! second for the whole turbine at several cable resolutions and with turbulence, the cost of
+//! the start (static equilibrium, plus the turbulence field when on), and the cable's own cost
+//! per simulated second. Wall-clock figures: run on a quiet
 //! machine and compare ratios, not absolute times, between machines.
 
 use dual_rotor_oct::model::{Inputs, Parameters, Simulation};
@@ -9,7 +10,7 @@ use dual_rotor_oct::physics::flow::Flow;
 use nalgebra::Vector3;
 use std::time::Instant;
 
-fn parameters(segments: usize) -> Parameters {
+fn parameters(segments: usize, turbulence: f64) -> Parameters {
     Parameters {
         initial_depth: 75.0,
         solver_step: 0.02,
@@ -22,7 +23,7 @@ fn parameters(segments: usize) -> Parameters {
         rotor_senses: [1.0, -1.0],
         current_shear: 0.0,
         shear_reference_depth: 75.0,
-        turbulence_intensity: 0.0,
+        turbulence_intensity: turbulence,
         turbulence_seed: 1,
     }
 }
@@ -33,14 +34,16 @@ fn main() {
         fill_fore: 0.5,
         fill_aft: 0.5,
     };
-    println!("whole model, 1.6 m/s, 50/50, solver_step 0.02 s, 1 s communication steps");
+    println!("whole model (two rotors of 15 elements per blade with dynamic wake, wing, hull, cable),");
+    println!("1.6 m/s, 50/50, solver_step 0.02 s, 1 s communication steps");
     println!(
-        "{:>9} {:>14} {:>16} {:>16}",
-        "segments", "static start", "simulated", "real-time factor"
+        "{:>9} {:>6} {:>14} {:>16} {:>16}",
+        "segments", "TI", "start", "simulated", "real-time factor"
     );
-    for segments in [10, 20, 40] {
+    for (segments, turbulence) in [(10, 0.0), (20, 0.0), (40, 0.0), (20, 0.1)] {
         let start = Instant::now();
-        let (mut sim, _) = Simulation::new(parameters(segments), inputs.clone(), 0.0).unwrap();
+        let (mut sim, _) =
+            Simulation::new(parameters(segments, turbulence), inputs.clone(), 0.0).unwrap();
         let init = start.elapsed().as_secs_f64();
         let span = 600.0;
         let start = Instant::now();
@@ -49,7 +52,8 @@ fn main() {
         }
         let wall = start.elapsed().as_secs_f64();
         println!(
-            "{segments:>9} {:>12.3} s {:>14.0} s {:>15.0}×",
+            "{segments:>9} {:>5.0}% {:>12.3} s {:>14.0} s {:>15.0}×",
+            turbulence * 100.0,
             init,
             span,
             span / wall
