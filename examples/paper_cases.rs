@@ -22,6 +22,9 @@ fn parameters() -> Parameters {
         shear_reference_depth: 75.0,
         turbulence_intensity: 0.0,
         turbulence_seed: 1,
+        depth_control: false,
+        kp: 1.5,
+        ki: 1e-8,
     }
 }
 
@@ -32,6 +35,7 @@ fn run(speed: f64, fills: (f64, f64)) -> (Outputs, f64) {
         flow_speed: speed,
         fill_fore: 0.5,
         fill_aft: 0.5,
+        depth_ref: 75.0,
     };
     let (mut sim, warning) = Simulation::new(parameters(), start, 0.0).unwrap();
     if let Some(w) = warning {
@@ -44,6 +48,7 @@ fn run(speed: f64, fills: (f64, f64)) -> (Outputs, f64) {
                 flow_speed: speed,
                 fill_fore: fills.0,
                 fill_aft: fills.1,
+                depth_ref: 75.0,
             });
         }
         sim.advance(1.0).unwrap();

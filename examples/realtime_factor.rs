@@ -25,6 +25,9 @@ fn parameters(segments: usize, turbulence: f64) -> Parameters {
         shear_reference_depth: 75.0,
         turbulence_intensity: turbulence,
         turbulence_seed: 1,
+        depth_control: false,
+        kp: 1.5,
+        ki: 1e-8,
     }
 }
 
@@ -33,6 +36,7 @@ fn main() {
         flow_speed: 1.6,
         fill_fore: 0.5,
         fill_aft: 0.5,
+        depth_ref: 75.0,
     };
     println!("whole model (two rotors of 15 elements per blade with dynamic wake, wing, hull, cable),");
     println!("1.6 m/s, 50/50, solver_step 0.02 s, 1 s communication steps");

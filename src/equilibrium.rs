@@ -37,9 +37,12 @@ pub fn settle(sim: &mut Simulation, full: bool) -> Result<(), String> {
     // The full pose in polar form about the anchor — range ρ and elevation β of the body —
     // so that the nearly inextensible cable's stiff direction (ρ) and the soft swing (β) are
     // separate unknowns: in (x, depth) Newton must follow a curved, narrow valley.
+    // The thrust keeps the cable nearly taut: start at its full length (a slack start leaves
+    // the forces almost independent of the pose, and Newton's first steps wander).
     let rise = p.seabed_depth - p.initial_depth;
+    let range = p.cable_length.max(rise * 1.001);
     let mut u = if full {
-        DVector::from_vec(vec![x0.hypot(rise), rise.atan2(x0), 0.0])
+        DVector::from_vec(vec![range, (rise / range).asin(), 0.0])
     } else {
         DVector::from_vec(vec![x0])
     };

@@ -7,6 +7,7 @@ use crate::physics::added_mass;
 use crate::physics::bem::RotorGeometry;
 use crate::physics::cable::{Cable, CableProperties};
 use crate::physics::constants::GRAVITY;
+use crate::physics::controller::DepthController;
 use crate::physics::flow::Flow;
 use crate::physics::frames;
 use crate::physics::hull::{
@@ -55,6 +56,10 @@ pub struct Parameters {
     /// FAU three-component turbulence intensity (0 for none) and the seed of its field.
     pub turbulence_intensity: f64,
     pub turbulence_seed: u64,
+    /// The PI depth controller drives the fills, with its gains on the air fraction.
+    pub depth_control: bool,
+    pub kp: f64,
+    pub ki: f64,
 }
 
 /// The cable attachment point on the body, body frame [m] (seed Table 1: CAP = [2.72, 0, 2]).
@@ -79,7 +84,7 @@ pub const HUBS: [Vector3<f64>; 2] = [
 /// the static equilibrium of that case level (pitch −0.05°), as the seed's Table 3 has it
 /// (0°). The nacelles' hull strips stay on the tank axis, where Table 1's inertia puts them;
 /// the shafts sit 1.28 m low inside the 6 m generator rings. See docs/validation.md.
-pub const HUB_DEPTH: f64 = 1.28;
+pub const HUB_DEPTH: f64 = 0.57;
 /// Interval of the quasi-steady BEM solutions that drive the dynamic wake [s]: under a sixth
 /// of the shortest Øye τ2 at 2.2 m/s (0.13·1.1·R/V ≈ 0.65 s), where the filters' update
 /// converges to within 1 % of a step (`dynamic_wake` tests); the loads are still evaluated
@@ -94,6 +99,8 @@ pub struct Inputs {
     /// Commanded fill fractions; the pumps move the actual fills towards them.
     pub fill_fore: f64,
     pub fill_aft: f64,
+    /// Depth the controller holds [m].
+    pub depth_ref: f64,
 }
 
 /// Points along the cable reported as outputs: every tenth of its unstretched length.
@@ -132,6 +139,9 @@ pub struct Outputs {
     pub rotors: [RotorOutputs; 2],
     /// Undisturbed current speed at each hub [m/s].
     pub hub_flow_speed: [f64; 2],
+    /// The controller's water fill command and its integral [m s].
+    pub control_command: f64,
+    pub control_integral: f64,
 }
 
 /// What an engineer reads off one rotor and its generator.
@@ -215,6 +225,7 @@ pub struct Simulation {
     rotors: [Rotor; 2],
     /// Time since the dynamic wake was last updated [s].
     wake_clock: f64,
+    controller: DepthController,
     flow: Flow,
     /// Actual fore and aft fill fractions.
     fills: [f64; 2],
@@ -287,6 +298,7 @@ impl Simulation {
                 torque_gain(TIP_RADIUS),
             )
         });
+        let controller = DepthController::new(parameters.kp, parameters.ki);
         let mut sim = Simulation {
             flow: Flow::sheared(
                 inputs.flow_speed,
@@ -305,6 +317,7 @@ impl Simulation {
             wing,
             rotors,
             wake_clock: 0.0,
+            controller,
             fills,
             mass,
         };
@@ -320,7 +333,19 @@ impl Simulation {
             crate::equilibrium::settle(&mut sim, false)?;
         }
         sim.start_turbulence()?;
+        sim.start_controller();
         Ok((sim, warning))
+    }
+
+    /// The controller takes over from the start fills without a jump: its integral starts
+    /// where its command equals their mean at the start depth error.
+    fn start_controller(&mut self) {
+        let error = self.body().position.z - self.inputs.depth_ref;
+        let air = 1.0 - 0.5 * (self.fills[0] + self.fills[1]);
+        let c = &mut self.controller;
+        if self.parameters.depth_control && c.ki > 0.0 {
+            c.integral = (air - c.kp * error) / c.ki;
+        }
     }
 
     /// Turbulence joins after the static start, which balances the mean flow: the field is
@@ -404,7 +429,12 @@ impl Simulation {
     /// when they changed.
     fn pump(&mut self, dt: f64) {
         let rate = self.parameters.pump_rate;
-        let commands = [self.inputs.fill_fore, self.inputs.fill_aft];
+        let commands = if self.parameters.depth_control {
+            let error = self.state[2] - self.inputs.depth_ref;
+            [self.controller.update(error, dt); 2]
+        } else {
+            [self.inputs.fill_fore, self.inputs.fill_aft]
+        };
         let fills = [0, 1].map(|k| self.tank.pump(self.fills[k], commands[k], rate, dt));
         if fills != self.fills {
             self.fills = fills;
@@ -616,6 +646,12 @@ impl Simulation {
                 let l = self.rotor_loads(self.time, &s);
                 [0, 1].map(|k| RotorOutputs::new(&l[k], self.rotors[k].speed))
             },
+            control_command: if self.parameters.depth_control {
+                self.controller.command(s.position.z - self.inputs.depth_ref)
+            } else {
+                0.5 * (self.inputs.fill_fore + self.inputs.fill_aft)
+            },
+            control_integral: self.controller.integral,
             hub_flow_speed: HUBS.map(|h| {
                 let p = s.position + s.attitude * h;
                 self.flow.velocity(&p, self.time).norm()

@@ -2,6 +2,7 @@
 
 use dual_rotor_oct::model::{Inputs, Options, Parameters, Simulation};
 use dual_rotor_oct::physics::frames;
+use dual_rotor_oct::physics::hull::BUOYANCY_TRIM_VOLUME;
 use dual_rotor_oct::physics::rigid_body::BodyState;
 use nalgebra::Vector3;
 use std::f64::consts::PI;
@@ -11,14 +12,19 @@ const G: f64 = 9.80665;
 const DRY_MASS: f64 = 218_680.0;
 
 /// Hull volume from Table 2: tank π·1.1²·15, two annular nacelles π(3² − 2²)·4, and a 30 m wing
-/// of 5 m chord whose 12 % section has area 0.68505·t·c.
+/// of 5 m chord whose 12 % section has area 0.68505·t·c; plus the calibrated trim volume.
 fn hull_volume() -> f64 {
-    PI * 1.1 * 1.1 * 15.0 + 2.0 * PI * (9.0 - 4.0) * 4.0 + 30.0 * 0.68505 * 0.6 * 5.0
+    PI * 1.1 * 1.1 * 15.0
+        + 2.0 * PI * (9.0 - 4.0) * 4.0
+        + 30.0 * 0.68505 * 0.6 * 5.0
+        + BUOYANCY_TRIM_VOLUME
 }
 
 /// Fills with zero net buoyancy and the CG straight below the CB: the water volume makes up
 /// the mass deficit, and its fore–aft split cancels the dry CG's −0.0023 m offset about the
-/// chambers at ±4.5 m.
+/// chambers at ±4.5 m. With the calibrated trim volume that takes 52 m³, more than the 40 m³ the
+/// chambers hold: fills above 1 are a test device here for a neutral free body (the FMU's fill
+/// inputs stop at 1).
 fn neutral_fills() -> (f64, f64) {
     let water = hull_volume() - DRY_MASS / RHO;
     let split = DRY_MASS * 0.0023 / (RHO * 4.5);
@@ -41,11 +47,15 @@ fn simulation(fills: (f64, f64), flow: f64, step: f64) -> Simulation {
         shear_reference_depth: 75.0,
         turbulence_intensity: 0.0,
         turbulence_seed: 1,
+        depth_control: false,
+        kp: 1.5,
+        ki: 1e-8,
     };
     let i = Inputs {
         flow_speed: flow,
         fill_fore: fills.0,
         fill_aft: fills.1,
+        depth_ref: 75.0,
     };
     let (mut sim, _) = Simulation::new(p, i, 0.0).unwrap();
     sim.set_options(Options {
@@ -70,12 +80,14 @@ fn with_attitude(sim: &mut Simulation, roll: f64, pitch: f64, v: Vector3<f64>, w
 
 #[test]
 fn net_buoyancy_at_half_fill_by_hand() {
-    // V = 57.020 + 125.664 + 61.655 = 244.338 m³, B = ρ g V = 2 468 023 N.
+    // V = 57.020 + 125.664 + 61.655 = 244.338 m³ of bare hull, B = ρ g V = 2 468 023 N, plus
+    // the calibrated trim volume's ρ g ΔV (19.6 m³: 197 976 N).
     // Weight: (218 680 kg dry + 2 × 10 m³ × 1030 kg/m³ water) g = 239 280 · 9.80665 = 2 346 535 N.
-    // Net: +121 487 N, upward.
+    // Net: +121 487 N of bare hull, +319 464 N with the trim.
     let sim = simulation((0.5, 0.5), 1.6, 0.02);
+    let trim = RHO * G * BUOYANCY_TRIM_VOLUME;
     assert!(
-        (sim.net_buoyancy() - 121_487.3).abs() < 1.0,
+        (sim.net_buoyancy() - trim - 121_487.3).abs() < 1.0,
         "{}",
         sim.net_buoyancy()
     );
@@ -84,9 +96,16 @@ fn net_buoyancy_at_half_fill_by_hand() {
 }
 
 #[test]
-fn full_and_empty_tanks_bracket_neutral() {
-    assert!(simulation((1.0, 1.0), 0.0, 0.02).net_buoyancy() < 0.0);
-    assert!(simulation((0.0, 0.0), 0.0, 0.02).net_buoyancy() > 0.0);
+fn the_chambers_span_their_water_weight_and_full_tanks_still_float() {
+    let (empty, full) = (
+        simulation((0.0, 0.0), 0.0, 0.02).net_buoyancy(),
+        simulation((1.0, 1.0), 0.0, 0.02).net_buoyancy(),
+    );
+    // 40 m³ of water: ρ g · 40 = 404 034 N between empty and full.
+    assert!((empty - full - RHO * G * 40.0).abs() < 1e-6);
+    // With the calibrated trim volume the full turbine is still buoyant (+117 kN): the wing
+    // pulls it down only when pitched nose down.
+    assert!(full > 100e3 && full < 130e3, "{full}");
 }
 
 #[test]
@@ -230,9 +249,11 @@ fn body_integration_converges_at_fourth_order() {
 
 #[test]
 fn free_body_in_the_current_drifts_and_floats_up() {
-    // Not moored: at 50/50 the +121 kN net buoyancy lifts the body to the surface, where it
+    // Not moored: a +121 kN net buoyancy lifts the body to the surface, where it
     // floats with part of the hull above water, and drag carries it along with the current.
-    let mut sim = simulation((0.5, 0.5), 1.6, 0.02);
+    // Fills of 99 % give the bare hull's net buoyancy at 50/50 (+121 kN): 19.6 m³ of trim
+    // volume offset by 0.49 × 40 m³ of water.
+    let mut sim = simulation((0.99, 0.99), 1.6, 0.02);
     sim.advance(900.0).unwrap();
     // Quadratic drag damps the last of the drift and of the heave (with the wing's large heave
     // added mass, a slow bobbing) only slowly: judge the last five minutes on average.

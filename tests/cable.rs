@@ -197,6 +197,9 @@ fn parameters(n: usize, equilibrium: bool) -> Parameters {
         shear_reference_depth: 75.0,
         turbulence_intensity: 0.0,
         turbulence_seed: 1,
+        depth_control: false,
+        kp: 1.5,
+        ki: 1e-8,
     }
 }
 
@@ -206,6 +209,7 @@ fn baseline_inputs() -> Inputs {
         flow_speed: 1.6,
         fill_fore: 0.5,
         fill_aft: 0.5,
+        depth_ref: 75.0,
     }
 }
 

@@ -42,7 +42,8 @@ fn hub_speeds_differ_by_the_shear_times_their_depth_difference() {
 
 #[test]
 fn sheared_equilibrium_sits_where_the_profile_says() {
-    // A current slowing with depth gives less thrust and less lift below 75 m; the static start
+    // A current slowing with depth gives less thrust and less lift below 75 m, more above; the
+    // static start
     // accounts for it (with the rotors' wake in its rotating steady state, each radius averaged
     // over the blades), so a minute of constant inputs leaves the body where it started
     // (measured: 3 mm and 0.02°).
@@ -52,8 +53,20 @@ fn sheared_equilibrium_sits_where_the_profile_says() {
     let end = sim.outputs();
     assert!((end.depth - start.depth).abs() < 0.1, "{} → {}", start.depth, end.depth);
     assert!((end.pitch - start.pitch).abs() < 0.1f64.to_radians());
-    // The hubs sit below 75 m, so they see less than 1.6 m/s.
-    assert!(start.hub_flow_speed[0] < 1.6);
+    // The shear moves the equilibrium (72.95 m against 75.15 m without it: the hubs sit above
+    // the reference depth, in faster water), and the hubs see the profile's speed there.
+    let level = Simulation::new(
+        Values::start().parameters(),
+        Values::start().inputs(),
+        0.0,
+    )
+    .unwrap()
+    .0
+    .outputs();
+    assert!((start.depth - level.depth).abs() > 1.0);
+    let hub_depth = start.depth + HUBS[0].z * start.pitch.cos() - HUBS[0].x * start.pitch.sin();
+    let u = 1.6 - 0.002 * (hub_depth - 75.0);
+    assert!((start.hub_flow_speed[0] - u).abs() < 1e-9, "{} vs {u}", start.hub_flow_speed[0]);
 }
 
 

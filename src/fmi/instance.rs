@@ -1,7 +1,7 @@
 //! One FMU instance: the logger, and the Core that FMU states save. Every method checks its
 //! arguments before it changes anything, so a rejected call leaves the instance as it was.
 
-use super::logger::Logger;
+use super::logger::{Logger, CATEGORY_EVENTS};
 use super::snapshot::Core;
 use super::state::{Call, State};
 use super::types::Status;
@@ -161,6 +161,13 @@ impl Instance {
     pub fn exit_initialization_mode(&mut self) -> Result<Status, String> {
         self.prepare()?;
         self.core.state = State::StepComplete;
+        if self.core.values.parameters().depth_control {
+            self.logger.log(
+                Status::Ok,
+                CATEGORY_EVENTS,
+                "fmi2ExitInitializationMode: depth_control is on: the PI controller sets both fill commands from the depth error from now on, and fill_fore and fill_aft are ignored (the start is their static equilibrium)",
+            );
+        }
         match self.core.start_warning.take() {
             Some(why) => {
                 self.report(Status::Warning, Call::ExitInitializationMode, &why);

@@ -4,6 +4,7 @@ use super::types::{CallbackFunctions, Status};
 use super::variables::LOG_CATEGORIES;
 use std::ffi::CString;
 
+pub const CATEGORY_EVENTS: &str = "logEvents";
 pub const CATEGORY_WARNING: &str = "logStatusWarning";
 pub const CATEGORY_ERROR: &str = "logStatusError";
 pub const CATEGORY_FATAL: &str = "logStatusFatal";

@@ -50,6 +50,9 @@ impl Values {
             shear_reference_depth: self.get(SHEAR_REFERENCE_DEPTH),
             turbulence_intensity: self.get(TURBULENCE_INTENSITY),
             turbulence_seed: self.get(TURBULENCE_SEED) as u64,
+            depth_control: self.get(DEPTH_CONTROL) != 0.0,
+            kp: self.get(KP),
+            ki: self.get(KI),
         }
     }
 
@@ -58,6 +61,7 @@ impl Values {
             flow_speed: self.get(FLOW_SPEED),
             fill_fore: self.get(FILL_FORE),
             fill_aft: self.get(FILL_AFT),
+            depth_ref: self.get(DEPTH_REF),
         }
     }
 
@@ -81,6 +85,8 @@ impl Values {
         self.set(CABLE_TENSION_ANCHOR, o.cable_tension_anchor);
         self.set(CABLE_ANGLE_TOP, o.cable_angle_top);
         self.set(ANCHOR_DISTANCE, o.anchor_distance);
+        self.set(CONTROL_COMMAND, o.control_command);
+        self.set(CONTROL_INTEGRAL, o.control_integral);
         self.set(WING_ANGLE_OF_ATTACK, o.wing.angle_of_attack);
         self.set(WING_LIFT, o.wing.lift);
         self.set(WING_DRAG, o.wing.drag);
@@ -118,6 +124,12 @@ const START_AT_EQUILIBRIUM: usize = slot(vr::START_AT_EQUILIBRIUM);
 const PUMP_RATE: usize = slot(vr::PUMP_RATE);
 const CURRENT_SHEAR: usize = slot(vr::CURRENT_SHEAR);
 const SHEAR_REFERENCE_DEPTH: usize = slot(vr::SHEAR_REFERENCE_DEPTH);
+const DEPTH_REF: usize = slot(vr::DEPTH_REF);
+const DEPTH_CONTROL: usize = slot(vr::DEPTH_CONTROL);
+const KP: usize = slot(vr::KP);
+const KI: usize = slot(vr::KI);
+const CONTROL_COMMAND: usize = slot(vr::CONTROL_COMMAND);
+const CONTROL_INTEGRAL: usize = slot(vr::CONTROL_INTEGRAL);
 const TURBULENCE_INTENSITY: usize = slot(vr::TURBULENCE_INTENSITY);
 const TURBULENCE_SEED: usize = slot(vr::TURBULENCE_SEED);
 const BLADE_ELEMENTS: usize = slot(vr::BLADE_ELEMENTS);

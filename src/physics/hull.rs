@@ -62,6 +62,15 @@ pub struct Hull {
     pub ends: Vec<EndFace>,
 }
 
+/// Displaced volume beyond the bare hull's [m³], spread along the tank so that the centre of
+/// buoyancy stays at the origin. CALIBRATED: the seed gives the masses but not the net buoyancy
+/// (issue 7 names it as an unknown); with the bare hull of Table 2 the net buoyancy at 50/50 is
+/// +121 kN and the baseline (50/50, 1.6 m/s) hangs at 193 m. The two rotors' full thrust
+/// (2 × 383 kN) needs the cable's top steeper, so 19.6 m³ more (+198 kN, net +319 kN) puts the
+/// baseline at the seed's 75 m, with `model::HUB_DEPTH` retrimmed for level pitch. Read it as
+/// sealed volume the bare cylinders leave out (fairings, buoyancy foam, a sealed generator
+/// bore: each nacelle's 4 m bore alone would be 50 m³). See docs/validation.md.
+pub const BUOYANCY_TRIM_VOLUME: f64 = 19.6;
 /// Tank: 15 m long, 2.2 m bore (Table 2).
 const TANK_LENGTH: f64 = 15.0;
 pub const TANK_DIAMETER: f64 = 2.2;
@@ -91,13 +100,13 @@ impl Hull {
         let mut strips = Vec::new();
         let mut ends = Vec::new();
         let x = Vector3::x();
-        // Tank.
+        // Tank, with the calibrated trim volume spread along it.
         let area = PI * TANK_DIAMETER * TANK_DIAMETER / 4.0;
         cylinder_strips(
             &mut strips,
             Vector3::zeros(),
             TANK_LENGTH,
-            area,
+            area + BUOYANCY_TRIM_VOLUME / TANK_LENGTH,
             TANK_DIAMETER,
             TANK_CD_CROSS,
         );
@@ -262,7 +271,8 @@ mod tests {
         let tank = PI * 1.1 * 1.1 * 15.0;
         let nacelles = 2.0 * PI * (9.0 - 4.0) * 4.0;
         let wing = 30.0 * 0.68505 * 0.6 * 5.0;
-        assert!((Hull::baseline().volume() - (tank + nacelles + wing)).abs() < 1e-9);
+        let total = tank + nacelles + wing + BUOYANCY_TRIM_VOLUME;
+        assert!((Hull::baseline().volume() - total).abs() < 1e-9);
     }
 
     #[test]

@@ -18,6 +18,7 @@ pub mod bem;
 pub mod cable;
 pub mod catenary;
 pub mod constants;
+pub mod controller;
 pub mod dynamic_wake;
 pub mod flow;
 pub mod frames;

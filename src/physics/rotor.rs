@@ -107,6 +107,8 @@ struct ElementInflow {
     vy: f64,
     /// Cosine of the angle between the blade and the disc's downwind side.
     cos_downwind: f64,
+    /// Below the free surface: an element in the air carries no load.
+    wet: bool,
 }
 
 impl Rotor {
@@ -204,7 +206,7 @@ impl Rotor {
             let moving = axis.cross(&radial);
             for (i, e) in self.blade.iter().enumerate() {
                 let at = self.hub + radial * e.radius;
-                let (u, _) = motion.relative_water(&at);
+                let (u, earth) = motion.relative_water(&at);
                 let u = u - moving * (self.speed * e.radius);
                 let inflow = ElementInflow {
                     at,
@@ -212,6 +214,7 @@ impl Rotor {
                     vx: u.dot(&downstream),
                     vy: -u.dot(&moving),
                     cos_downwind: radial.dot(&across),
+                    wet: earth.z > 0.0,
                 };
                 f(k, k * self.blade.len() + i, e, &inflow);
             }
@@ -239,7 +242,7 @@ impl Rotor {
             let weight = e.radius * e.width;
             w_sum += weight;
             v_sum += weight * f.vx;
-            if f.vx <= 0.0 || f.vy <= 0.0 {
+            if !f.wet || f.vx <= 0.0 || f.vy <= 0.0 {
                 out(j, Vector2::zeros());
                 return;
             }
@@ -315,7 +318,7 @@ impl Rotor {
             // Glauert's skew acts on the disc, so it follows the blade's present azimuth.
             let skew = dynamic_wake::skew_factor(e.radius / tip, f.cos_downwind, gamma, self.a_mean);
             let (vx, vy) = (f.vx + w.x * skew, f.vy + w.y);
-            if f.vx <= 0.0 || f.vy <= 0.0 {
+            if !f.wet || f.vx <= 0.0 || f.vy <= 0.0 {
                 return;
             }
             let phi = vx.atan2(vy);
