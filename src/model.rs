@@ -343,8 +343,11 @@ impl Simulation {
         let error = self.body().position.z - self.inputs.depth_ref;
         let air = 1.0 - 0.5 * (self.fills[0] + self.fills[1]);
         let c = &mut self.controller;
-        if self.parameters.depth_control && c.ki > 0.0 {
-            c.integral = (air - c.kp * error) / c.ki;
+        if self.parameters.depth_control {
+            if c.ki > 0.0 {
+                c.integral = (air - c.kp * error) / c.ki;
+            }
+            c.last = c.command(error);
         }
     }
 
@@ -647,7 +650,7 @@ impl Simulation {
                 [0, 1].map(|k| RotorOutputs::new(&l[k], self.rotors[k].speed))
             },
             control_command: if self.parameters.depth_control {
-                self.controller.command(s.position.z - self.inputs.depth_ref)
+                self.controller.last
             } else {
                 0.5 * (self.inputs.fill_fore + self.inputs.fill_aft)
             },

@@ -10,7 +10,7 @@ Against the 50/50 run, the directions of Table 3:
 
 The margins, 10 m of depth and 3 degrees of pitch, are far above what the 50/50 run drifts (it
 must stay within 0.5 m and 0.5 degrees of its static start) and well below the differences the
-model gives (`pytest -s` prints them: about 100 m of depth, 9 to 11 degrees of pitch)."""
+model gives (`pytest -s` prints them: 70–100 m of depth, 7 to 10 degrees of pitch)."""
 
 import math
 

@@ -22,6 +22,8 @@ pub struct DepthController {
     pub ki: f64,
     /// ∫e dt [m·s].
     pub integral: f64,
+    /// The water fill command of the last update.
+    pub last: f64,
 }
 
 impl DepthController {
@@ -30,6 +32,7 @@ impl DepthController {
             kp,
             ki,
             integral: 0.0,
+            last: 0.5,
         }
     }
 
@@ -46,7 +49,8 @@ impl DepthController {
         if !(saturated_high || saturated_low) {
             self.integral += error * dt;
         }
-        self.command(error)
+        self.last = self.command(error);
+        self.last
     }
 
     /// The water fill command for the present integral.
