@@ -103,6 +103,10 @@ pub struct Cable {
     tangent: Vec<Vector3<f64>>,
     /// Segment tensions of the last force evaluation [N].
     tension: Vec<f64>,
+    /// The undisturbed water velocity at each node, sampled once per `advance`: the nodes move
+    /// millimetres within a body step and the flow field changes over a quarter second, so the
+    /// sub-steps share one sample.
+    water: Vec<Vector3<f64>>,
     /// Longest stable sub-step [s].
     max_substep: f64,
     /// Axial stiffness in compression [N]: zero, except while Newton searches for the static
@@ -140,6 +144,7 @@ impl Cable {
             vel: vec![Vector3::zeros(); n + 1],
             force: vec![Vector3::zeros(); n + 1],
             tangent: vec![Vector3::zeros(); n + 1],
+            water: vec![Vector3::zeros(); n + 1],
             tension: vec![0.0; n],
             max_substep,
             compression_stiffness: 0.0,
@@ -233,7 +238,7 @@ impl Cable {
         let (below, vbelow) = (&self.pos[n - 1], &self.vel[n - 1]);
         let (tension, q) = self.segment_tension(below, top, vbelow, top_vel);
         // The top node's tangent is the top segment's direction.
-        -q * tension + self.node_loads(top, top_vel, &q, 0.5, flow, t)
+        -q * tension + self.node_loads(top, top_vel, &q, 0.5, &flow.velocity(top, t))
     }
 
     /// Wet weight, drag and seabed spring of a node representing `share` of a segment.
@@ -244,13 +249,12 @@ impl Cable {
         v: &Vector3<f64>,
         tangent: &Vector3<f64>,
         share: f64,
-        flow: &Flow,
-        t: f64,
+        water: &Vector3<f64>,
     ) -> Vector3<f64> {
         let l = self.l0 * share;
         let d = self.props.diameter;
         let mut f = Vector3::new(0.0, 0.0, self.weight * l);
-        let u = flow.velocity(p, t) - v;
+        let u = water - v;
         let ut = tangent * u.dot(tangent);
         let un = u - ut;
         let half_rho = 0.5 * WATER_DENSITY;
@@ -260,8 +264,22 @@ impl Cable {
         f
     }
 
-    /// Sums the forces on every free node into the scratch buffer and records the tensions.
+    /// Samples the flow at every free node.
+    fn sample_water(&mut self, flow: &Flow, t: f64) {
+        for i in 1..self.segments() {
+            self.water[i] = flow.velocity(&self.pos[i], t);
+        }
+    }
+
+    /// Sums the forces on every free node into the scratch buffer and records the tensions,
+    /// with the flow sampled now.
     fn evaluate(&mut self, flow: &Flow, t: f64) {
+        self.sample_water(flow, t);
+        self.evaluate_held();
+    }
+
+    /// As `evaluate`, with the flow of the last sample.
+    fn evaluate_held(&mut self) {
         let n = self.segments();
         for f in self.force.iter_mut() {
             *f = Vector3::zeros();
@@ -280,7 +298,7 @@ impl Cable {
         for i in 1..n {
             let tangent = (self.pos[i + 1] - self.pos[i - 1]).normalize();
             self.tangent[i] = tangent;
-            let loads = self.node_loads(&self.pos[i], &self.vel[i], &tangent, 1.0, flow, t);
+            let loads = self.node_loads(&self.pos[i], &self.vel[i], &tangent, 1.0, &self.water[i]);
             self.force[i] += loads;
         }
     }
@@ -300,11 +318,11 @@ impl Cable {
         let dt = h / substeps as f64;
         let top_vel = (top_end - top_start) / h;
         let seabed_rate = self.props.seabed_damping * self.props.diameter * self.l0;
+        self.sample_water(flow, t);
         for k in 0..substeps {
-            let time = t + k as f64 * dt;
             self.pos[n] = top_start + top_vel * (k as f64 * dt);
             self.vel[n] = top_vel;
-            self.evaluate(flow, time);
+            self.evaluate_held();
             for i in 1..n {
                 let tangent = self.tangent[i];
                 let f = self.force[i];
