@@ -59,8 +59,9 @@ def test_non_finite_lengths_refused(new_slave, vr, log_categories):
 
 
 def test_no_equilibrium_falls_back_with_a_warning(new_slave, vr):
-    # Heavier than water (both tanks full) in still water, nothing holds the turbine up — no
-    # wing lift, no thrust: the static start cannot exist, so the FMU says so and starts at
+    # In still water nothing pulls the turbine downstream, and even with both tanks full it is
+    # buoyant (+117 kN): it would float to the surface, the 607 m cable slack in 325 m of water.
+    # No moored equilibrium below the surface exists, so the FMU says so and starts at
     # initial_depth.
     slave = new_slave("heavy")
     before = len(LOG)
