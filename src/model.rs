@@ -337,15 +337,18 @@ impl Simulation {
         Ok((sim, warning))
     }
 
-    /// The controller takes over from the start fills without a jump: its integral starts
-    /// where its command equals their mean at the start depth error.
+    /// The controller takes over from the start fills: its integral starts where, at the
+    /// reference depth, its command is their mean. (Matching the command at the start's depth
+    /// error instead would, with the seed's tiny Ki, bury that error in the integral for good:
+    /// the controller would hold the start depth.) Away from the reference the proportional
+    /// part acts at once.
     fn start_controller(&mut self) {
         let error = self.body().position.z - self.inputs.depth_ref;
         let air = 1.0 - 0.5 * (self.fills[0] + self.fills[1]);
         let c = &mut self.controller;
         if self.parameters.depth_control {
             if c.ki > 0.0 {
-                c.integral = (air - c.kp * error) / c.ki;
+                c.integral = air / c.ki;
             }
             c.last = c.command(error);
         }

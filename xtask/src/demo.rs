@@ -6,7 +6,9 @@ use std::process::Command;
 /// `starts` are NAME=VALUE start values for the FMU's inputs and parameters.
 pub fn run(starts: &[String]) -> Result {
     if let Some(bad) = starts.iter().find(|s| !s.contains('=')) {
-        return Err(format!("demo arguments are NAME=VALUE start values, got {bad:?}"));
+        return Err(format!(
+            "demo arguments are NAME=VALUE start values, got {bad:?}"
+        ));
     }
     setup::run()?;
     let fmu = crate::fmu::run()?;

@@ -1,4 +1,4 @@
-//! Project tasks: `cargo xtask fmu | setup | demo | test | bench`.
+//! Project tasks: `cargo xtask fmu | setup | demo | test | bench | paper`.
 //!
 //! Everything that a developer or CI runs goes through here, so a fresh machine needs nothing but
 //! `cargo xtask test` (or `cargo xtask demo`).
@@ -6,6 +6,7 @@
 mod bench;
 mod demo;
 mod fmu;
+mod paper;
 mod setup;
 mod test;
 
@@ -23,7 +24,9 @@ commands:
   demo    setup + fmu, then simulate the default scenario into target/demo/;
           NAME=VALUE arguments set start values (e.g. turbulence_intensity=0.1)
   test    setup + fmu, then cargo test --workspace and pytest python/tests
-  bench   real-time factors of the model and the cable's cost (release build)";
+  bench   real-time factors of the model and the cable's cost (release build)
+  paper   setup + fmu, then the seed paper's cases (Table 3, Fig. 3, Fig. 4, slides) through
+          FMPy into target/paper/; rewrites the generated blocks of docs/validation.md";
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -33,6 +36,7 @@ fn main() -> ExitCode {
         Some("demo") => demo::run(&args[1..]),
         Some("test") => test::run(),
         Some("bench") => bench::run(),
+        Some("paper") => paper::run(&args[1..]),
         Some("-h" | "--help" | "help") => {
             println!("{USAGE}");
             Ok(())

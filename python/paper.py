@@ -1,0 +1,620 @@
+"""The seed paper's cases (Mokari, VanZwieten, Tang, Sninsky) through the packaged DualRotorOCT FMU
+with FMPy: Table 3 (§3.1), Fig. 3 (§3.2), Fig. 4 (§4, closed loop) and the slides' turbulence and
+shear cases. Writes one CSV per case and the figures into --out, copies the figures to
+docs/figures/ and rewrites the generated blocks of --doc (docs/validation.md).
+
+Run by `cargo xtask paper`; by hand:
+    .venv/bin/python python/paper.py --fmu target/fmu/DualRotorOCT.fmu --out target/paper \
+        --doc docs/validation.md
+
+Every case starts from the model's static equilibrium for its start inputs and runs 1200 s with a
+fixed communication step (the FMU's default experiment step, 0.1 s); the CSVs and every number in
+the tables come from the samples every 1 s. The cases run in parallel, one FMPy simulation per
+worker process.
+"""
+
+import argparse
+import datetime
+import math
+import multiprocessing
+import os
+import pathlib
+import re
+import shutil
+import tempfile
+import time
+
+import matplotlib
+
+matplotlib.use("Agg")  # headless: CI and servers have no display
+
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from fmpy import extract, read_model_description, simulate_fmu  # noqa: E402
+from fmpy.util import write_csv  # noqa: E402
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+
+STOP_TIME = 1200.0  # s: the paper's 20 minutes
+SAMPLE = 1.0  # s: the CSVs' and the statistics' sampling interval
+STEP_TIME = 120.0  # s: when Table 3's fills step
+BASE_FLOW = 1.6  # m/s
+FLOWS = [1.0, 1.2, 1.4, 1.6, 1.8, 2.0, 2.2]  # m/s: Fig. 3 and Fig. 4
+DEPTH_REF = 75.0  # m: the paper's operating depth and Fig. 4's reference
+TAIL = 600.0  # s: Fig. 4's statistics use t >= STOP_TIME - TAIL (the last 10 minutes)
+
+# Table 3: (fore, aft) fills in %, and the paper's (depth magnitude m, pitch deg, peak kW, final kW).
+TABLE3 = [
+    ((0, 0), (17, -5, 363, 306)),
+    ((75, 25), (211, -6, 363, 305)),
+    ((25, 75), (16, 6, 382, 320)),
+    ((0, 100), (246, 40, 346, 230)),
+    ((100, 0), (320, -11, 390, 290)),
+    ((50, 50), (75, 0, 366, 314)),
+    ((100, 100), (151, 6, 365, 313)),
+]
+# Fig. 3: what the paper gives per flow speed (per generator power kW, depth m, pitch deg).
+FIG3_PAPER = {
+    1.0: {"power_1": "~100"},
+    1.6: {"power_1": "314", "depth": "75", "pitch": "0"},
+    2.2: {"power_1": "~900"},
+}
+# Fig. 4: the paper's description per flow speed.
+FIG4_PAPER = {
+    1.0: "near 75 m; pitch about −10°",
+    1.2: "near 75 m; pitch about −10°",
+    1.4: "near 75 m",
+    1.6: "near 75 m",
+    1.8: "near 75 m",
+    2.0: "more oscillation",
+    2.2: "more oscillation; pitch about +4°",
+}
+# The slides' cases: (current_shear 1/s, turbulence_intensity).
+SLIDES = [(0.0, 0.10), (0.0, 0.20), (0.0, 0.37), (0.005, 0.10), (0.005, 0.37)]
+SLIDES_FROM = 120.0  # s: the slides' statistics use 120-1200 s
+# Differences beyond this fraction of the paper's value are flagged; the paper's values are whole
+# numbers, so differences within their rounding (half a unit) are never flagged.
+FLAG_FRACTION = 0.10
+FLAG_FLOOR = 0.5
+
+
+# ------------------------------------------------------------------------------------------------
+# Cases
+# ------------------------------------------------------------------------------------------------
+def fill_step(fore, aft):
+    """Table 3's inputs: BASE_FLOW throughout, fills 50/50 until STEP_TIME, then (fore, aft). The
+    repeated time row makes FMPy step the fills there instead of ramping them from t = 0."""
+    rows = [
+        (0.0, BASE_FLOW, 0.5, 0.5, DEPTH_REF),
+        (STEP_TIME, BASE_FLOW, 0.5, 0.5, DEPTH_REF),
+        (STEP_TIME, BASE_FLOW, fore, aft, DEPTH_REF),
+        (STOP_TIME, BASE_FLOW, fore, aft, DEPTH_REF),
+    ]
+    # depth_ref (unused in open loop) is listed so that the table covers every input.
+    names = ("time", "flow_speed", "fill_fore", "fill_aft", "depth_ref")
+    return np.array(rows, dtype=[(name, np.float64) for name in names])
+
+
+def cases():
+    """Every case: {name, group, key, start (start values), input (FMPy input table or None)}."""
+    out = []
+    for (fore, aft), _ in TABLE3:
+        out.append(
+            dict(
+                name=f"table3_fill_{fore}_{aft}",
+                group="table3",
+                key=(fore, aft),
+                start={},
+                input=fill_step(fore / 100.0, aft / 100.0),
+            )
+        )
+    for flow in FLOWS:
+        out.append(
+            dict(name=f"fig3_flow_{flow:.1f}", group="fig3", key=flow, start={"flow_speed": flow}, input=None)
+        )
+    for flow in FLOWS:
+        out.append(
+            dict(
+                name=f"fig4_flow_{flow:.1f}",
+                group="fig4",
+                key=flow,
+                start={
+                    "flow_speed": flow,
+                    "depth_control": True,
+                    "depth_ref": DEPTH_REF,
+                    "turbulence_intensity": 0.10,
+                },
+                input=None,
+            )
+        )
+    for shear, ti in SLIDES:
+        out.append(
+            dict(
+                name=f"slides_shear_{shear:g}_ti_{ti:.2f}",
+                group="slides",
+                key=(shear, ti),
+                start={"flow_speed": BASE_FLOW, "current_shear": shear, "turbulence_intensity": ti},
+                input=None,
+            )
+        )
+    return out
+
+
+# ------------------------------------------------------------------------------------------------
+# Simulation (one case per worker process)
+# ------------------------------------------------------------------------------------------------
+_LOG = []  # the FMU's messages in this worker process, cleared per case
+
+
+def _logger(component, instance, status, category, message):
+    label = ["OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING"][status]
+    _LOG.append((label, message.decode("utf-8", "replace")))
+
+
+def simulate(job):
+    """Simulates one case, writes its CSV of every output every SAMPLE seconds and returns
+    (case, samples, the FMU's warnings and errors, seconds)."""
+    case, unzipdir, step, outputs, out_dir = job
+    _LOG.clear()
+    began = time.perf_counter()
+    result = simulate_fmu(
+        unzipdir,
+        stop_time=STOP_TIME,
+        output_interval=step,  # FMPy's communication step in Co-Simulation
+        start_values=case["start"],
+        input=case["input"],
+        output=outputs,
+        logger=_logger,
+    )
+    # Keep the samples on the whole seconds, the last one where a time is recorded twice.
+    t = result["time"]
+    on_grid = np.flatnonzero(np.abs(t / SAMPLE - np.round(t / SAMPLE)) < 1e-6)
+    seconds = np.round(t[on_grid] / SAMPLE)
+    last = np.r_[seconds[1:] != seconds[:-1], True]
+    samples = result[on_grid[last]].copy()
+    samples["time"] = seconds[last] * SAMPLE
+    write_csv(str(out_dir / f"{case['name']}.csv"), samples)
+    messages = [m for m in _LOG if m[0] != "OK"]
+    return case, samples, messages, time.perf_counter() - began
+
+
+# ------------------------------------------------------------------------------------------------
+# Numbers
+# ------------------------------------------------------------------------------------------------
+# The (group, key) of the cases whose start found no static equilibrium: the FMU warned and started
+# at initial_depth, level, with the cable in its static shape.
+FALLBACK = set()
+FALLBACK_NOTE = (
+    "† No static equilibrium for the start inputs: the FMU returned fmi2Warning and started at "
+    "`initial_depth` (75 m), level, with the cable in its static shape."
+)
+
+
+def mark(group, key, text):
+    return f"{text} †" if (group, key) in FALLBACK else text
+
+
+def fallback_note(group):
+    return ["", FALLBACK_NOTE] if any(g == group for g, _ in FALLBACK) else []
+
+
+def deg(x):
+    return np.degrees(x)
+
+
+def kw(x):
+    return np.asarray(x) / 1e3
+
+
+def window(r, start):
+    return r[r["time"] >= start - 1e-9]
+
+
+def flag(model, paper):
+    """The relative difference when it exceeds FLAG_FRACTION of the paper's value, else None."""
+    diff = model - paper
+    if abs(diff) > max(FLAG_FRACTION * abs(paper), FLAG_FLOOR):
+        return diff / abs(paper) if paper != 0 else math.inf
+    return None
+
+
+def signed(x, digits=1):
+    x = round(x, digits)
+    if x == 0:
+        return f"{0:.{digits}f}"
+    return f"{x:+.{digits}f}".replace("-", "−")
+
+
+def num(x, digits=1):
+    return f"{x:.{digits}f}".replace("-", "−")
+
+
+def table3_block(runs):
+    head = (
+        "| fills (fore, aft) | depth [m] | paper | Δ | pitch [°] | paper | Δ "
+        "| peak `power_1` [kW] | paper | Δ | final `power_1` [kW] | paper | Δ "
+        "| final `power` (both) [kW] | beyond 10 % of the paper |"
+    )
+    lines = [head, "|" + "---|" * 15]
+    for (fore, aft), (p_depth, p_pitch, p_peak, p_final) in TABLE3:
+        r = runs[(fore, aft)]
+        after = window(r, STEP_TIME)
+        values = {
+            "depth": (float(r["depth"][-1]), p_depth),
+            "pitch": (float(deg(r["pitch"][-1])), p_pitch),
+            "peak power": (float(kw(after["power_1"]).max()), p_peak),
+            "final power": (float(kw(r["power_1"][-1])), p_final),
+        }
+        cells = [mark("table3", (fore, aft), f"({fore} %, {aft} %)")]
+        flags = []
+        for label, (model, paper) in values.items():
+            digits = 0 if "power" in label else 1
+            cells += [num(model, digits), num(paper, 0), signed(model - paper, digits)]
+            rel = flag(model, paper)
+            if rel is not None:
+                flags.append(f"{label} ({signed(100 * rel, 0)} %)" if math.isfinite(rel) else label)
+        cells.append(num(float(kw(r["power"][-1])), 0))
+        cells.append("exceeds: " + ", ".join(flags) if flags else "")
+        lines.append("| " + " | ".join(cells) + " |")
+    return [
+        f"1.6 m/s, 50/50 static start, fills stepped at {STEP_TIME:g} s (`pump_rate` 0), values at "
+        f"{STOP_TIME:g} s; peak = the largest 1 s sample of `power_1` from {STEP_TIME:g} s on. Depth "
+        "positive down (the paper's magnitudes), pitch positive nose up; Δ = model − paper. A row is "
+        "flagged where a difference exceeds 10 % of the paper's value (and the paper's rounding, "
+        "0.5 of its unit, so its 0° pitch at 50/50 is not flagged for hundredths of a degree).",
+        "",
+        *lines,
+        *fallback_note("table3"),
+    ]
+
+
+def fig3_block(runs):
+    lines = [
+        "| flow [m/s] | depth [m] | paper | pitch [°] | paper | `power_1` [kW] | paper (per generator) "
+        "| `power` (both) [kW] | Cp | λ |",
+        "|" + "---|" * 10,
+    ]
+    finals = []
+    for flow in FLOWS:
+        r = runs[flow]
+        paper = FIG3_PAPER.get(flow, {})
+        depth, pitch = float(r["depth"][-1]), float(deg(r["pitch"][-1]))
+        finals.append((flow, depth, pitch))
+        lines.append(
+            f"| {mark('fig3', flow, f'{flow:.1f}')} | {num(depth)} | {paper.get('depth', '')} | {num(pitch)} | {paper.get('pitch', '')} "
+            f"| {num(float(kw(r['power_1'][-1])), 0)} | {paper.get('power_1', '')} "
+            f"| {num(float(kw(r['power'][-1])), 0)} | {float(r['cp_1'][-1]):.3f} "
+            f"| {float(r['tip_speed_ratio_1'][-1]):.2f} |"
+        )
+    depths = np.array([d for _, d, _ in finals])
+    pitches = np.array([p for _, _, p in finals])
+    depth_trend = trend(depths, "deeper", "shallower")
+    pitch_trend = trend(pitches, "more nose-up", "more nose-down")
+    return [
+        f"50/50 fills, constant flow from the static start, values at {STOP_TIME:g} s; the paper's "
+        "values at 1.6 m/s are Table 3's 50/50 row, those at 1.0 and 2.2 m/s read off Fig. 3. The paper: "
+        "higher speed → shallower and more nose-up. The model, 1.0 → 2.2 m/s: "
+        f"{depth_trend} ({num(depths[0])} → {num(depths[-1])} m), "
+        f"{pitch_trend} ({num(pitches[0])}° → {num(pitches[-1])}°).",
+        "",
+        *lines,
+        *fallback_note("fig3"),
+    ]
+
+
+def trend(values, rising, falling):
+    steps = np.diff(values)
+    if np.all(steps > 0):
+        return f"{rising} at every step"
+    if np.all(steps < 0):
+        return f"{falling} at every step"
+    word = rising if values[-1] > values[0] else falling
+    return f"{word} overall, not at every step"
+
+
+def closed_loop_block(runs):
+    lines = [
+        "| flow [m/s] | start depth [m] | mean depth [m] | mean \\|depth − 75\\| [m] | max \\|depth − 75\\| [m] "
+        "| mean pitch [°] | mean `power_1` [kW] | mean `power` (both) [kW] | mean fill [%] "
+        "| final `fill_fore_actual` [%] | paper (Fig. 4) |",
+        "|" + "---|" * 11,
+    ]
+    for flow in FLOWS:
+        r = runs[flow]
+        tail = window(r, STOP_TIME - TAIL)
+        error = np.abs(tail["depth"] - DEPTH_REF)
+        lines.append(
+            f"| {mark('fig4', flow, f'{flow:.1f}')} | {num(float(r['depth'][0]))} | {num(float(tail['depth'].mean()))} "
+            f"| {num(float(error.mean()))} | {num(float(error.max()))} "
+            f"| {num(float(deg(tail['pitch']).mean()))} | {num(float(kw(tail['power_1']).mean()), 0)} "
+            f"| {num(float(kw(tail['power']).mean()), 0)} | {num(100 * float(tail['fill_fore_actual'].mean()), 0)} "
+            f"| {num(100 * float(r['fill_fore_actual'][-1]), 0)} "
+            f"| {FIG4_PAPER[flow]} |"
+        )
+    return [
+        f"`depth_control` on, `depth_ref` {DEPTH_REF:g} m, turbulence intensity 10 % (seed 1), "
+        "50/50 static start, constant flow, default gains (`kp` 1.5 1/m, `ki` 1e-8 1/(m·s)), "
+        f"`pump_rate` 0; statistics over the last {TAIL / 60:g} minutes "
+        f"({STOP_TIME - TAIL:g}–{STOP_TIME:g} s), the start depth at t = 0; the fill is the water fill "
+        "of the fore chamber (the controller commands both alike).",
+        "",
+        *lines,
+        *fallback_note("fig4"),
+    ]
+
+
+def slides_block(runs):
+    lines = [
+        "| `current_shear` [1/s] | turbulence intensity | depth mean [m] | depth std [m] | pitch mean [°] "
+        "| pitch std [°] | `power` (both) mean [kW] | `power` std [kW] |",
+        "|" + "---|" * 8,
+    ]
+    for shear, ti in SLIDES:
+        tail = window(runs[(shear, ti)], SLIDES_FROM)
+        p, pw = deg(tail["pitch"]), kw(tail["power"])
+        lines.append(
+            f"| {mark('slides', (shear, ti), f'{shear:g}')} | {100 * ti:.0f} % | {num(float(tail['depth'].mean()))} | {float(tail['depth'].std()):.2f} "
+            f"| {num(float(p.mean()), 2)} | {float(p.std()):.2f} | {num(float(pw.mean()), 0)} | {float(pw.std()):.0f} |"
+        )
+    return [
+        f"Open loop, 50/50 fills, 1.6 m/s (at the shear reference depth, 75 m), turbulence seed 1; "
+        f"mean and standard deviation over {SLIDES_FROM:g}–{STOP_TIME:g} s.",
+        "",
+        *lines,
+        *fallback_note("slides"),
+    ]
+
+
+def figures_block(names):
+    captions = {
+        "table3": "Table 3 (§3.1): fills stepped at 2 min, 1.6 m/s",
+        "fig3": "Fig. 3 (§3.2): flow speed sweep, 50/50 fills",
+        "fig4": "Fig. 4 (§4): closed-loop depth control at 75 m, TI 10 %",
+        "slides": "The slides' cases: turbulence and shear, open loop, 50/50, 1.6 m/s",
+    }
+    lines = []
+    for name in names:
+        lines += [f"**{captions[name]}**", "", f"![{captions[name]}](figures/{name}.png)", ""]
+    return lines[:-1]
+
+
+# ------------------------------------------------------------------------------------------------
+# Figures
+# ------------------------------------------------------------------------------------------------
+def colours(n):
+    cmap = plt.get_cmap("tab10" if n <= 10 else "viridis")
+    return [cmap(i) for i in range(n)]
+
+
+def finish(fig, axes, title, path):
+    for ax in axes:
+        ax.grid(True, alpha=0.3)
+        ax.ticklabel_format(axis="y", useOffset=False)
+    axes[-1].set_xlabel("time [min]")
+    axes[-1].set_xlim(0, STOP_TIME / 60)
+    fig.suptitle(title, fontsize=11)
+    fig.tight_layout(rect=(0.0, 0.0, 1.0, 1.0 - 0.35 / fig.get_figheight()))
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def legend_right(ax, title=None):
+    ax.legend(fontsize=8, title=title, title_fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+
+
+def plot_table3(runs, path):
+    fig, axes = plt.subplots(5, 1, figsize=(10, 12.5), sharex=True)
+    for ((fore, aft), _), colour in zip(TABLE3, colours(len(TABLE3))):
+        r = runs[(fore, aft)]
+        t = r["time"] / 60
+        label = f"({fore}, {aft})"
+        axes[0].plot(t, r["depth"], color=colour, label=label)
+        axes[1].plot(t, deg(r["pitch"]), color=colour, label=label)
+        axes[2].plot(t, kw(r["power_1"]), color=colour, label=label)
+        axes[3].plot(t, 100 * r["fill_fore_actual"], color=colour, label=label)
+        axes[4].plot(t, 100 * r["fill_aft_actual"], color=colour, label=label)
+    axes[0].invert_yaxis()
+    axes[0].set_ylabel("depth [m]")
+    axes[0].set_title("Depth of the body reference point (axis points down)", fontsize=9)
+    axes[1].set_ylabel("pitch [°]")
+    axes[1].set_title("Pitch, positive nose up", fontsize=9)
+    axes[2].set_ylabel("power_1 [kW]")
+    axes[2].set_title("Electrical power of one generator (the paper's power)", fontsize=9)
+    for ax, chamber in zip(axes[3:], ("fore", "aft")):
+        ax.set_ylabel(f"{chamber} fill [%]")
+        ax.set_ylim(-5, 105)
+        ax.set_yticks([0, 25, 50, 75, 100])
+        ax.set_title(f"Water fill the {chamber} chamber actually holds (fill_{chamber}_actual)", fontsize=9)
+        # Cases with the same fill overlap: name them all at their level.
+        levels = {}
+        for (fore, aft), _ in TABLE3:
+            levels.setdefault(fore if chamber == "fore" else aft, []).append(f"({fore}, {aft})")
+        for level, labels in levels.items():
+            below = level > 90  # keep the top level's names inside the axes
+            y, va = (level - 2, "top") if below else (level + 2, "bottom")
+            ax.text(STOP_TIME / 60 - 0.2, y, "  ".join(labels), ha="right", va=va, fontsize=7)
+    for ax in axes[:3]:
+        ax.axvline(STEP_TIME / 60, color="0.5", lw=0.8, ls=":")
+    legend_right(axes[0], "fills (fore, aft) [%]")
+    finish(fig, axes, "Table 3: open-loop fill steps at 2 min, flow 1.6 m/s", path)
+
+
+def plot_fig3(runs, path):
+    fig, axes = plt.subplots(3, 1, figsize=(10, 8), sharex=True)
+    for flow, colour in zip(FLOWS, colours(len(FLOWS))):
+        r = runs[flow]
+        t = r["time"] / 60
+        label = f"{flow:.1f} m/s"
+        axes[0].plot(t, r["depth"], color=colour, label=label)
+        axes[1].plot(t, deg(r["pitch"]), color=colour, label=label)
+        axes[2].plot(t, kw(r["power_1"]), color=colour, label=label)
+    axes[0].invert_yaxis()
+    axes[0].set_ylabel("depth [m]")
+    axes[0].set_title("Depth (axis points down)", fontsize=9)
+    axes[1].set_ylabel("pitch [°]")
+    axes[1].set_title("Pitch, positive nose up", fontsize=9)
+    axes[2].set_ylabel("power_1 [kW]")
+    axes[2].set_title("Electrical power of one generator (the paper's power)", fontsize=9)
+    legend_right(axes[0], "flow speed")
+    finish(fig, axes, "Fig. 3: constant flow speeds, 50/50 fills, open loop", path)
+
+
+def plot_fig4(runs, path):
+    fig, axes = plt.subplots(4, 1, figsize=(10, 10.5), sharex=True)
+    for flow, colour in zip(FLOWS, colours(len(FLOWS))):
+        r = runs[flow]
+        t = r["time"] / 60
+        label = f"{flow:.1f} m/s"
+        axes[0].plot(t, r["depth"], color=colour, lw=1, label=label)
+        axes[1].plot(t, deg(r["pitch"]), color=colour, lw=1, label=label)
+        axes[2].plot(t, kw(r["power"]), color=colour, lw=1, label=label)
+        axes[3].plot(t, 100 * r["fill_fore_actual"], color=colour, lw=1, label=label)
+    axes[0].axhline(DEPTH_REF, color="k", lw=0.8, ls="--", label="depth_ref")
+    axes[0].invert_yaxis()
+    axes[0].set_ylabel("depth [m]")
+    axes[0].set_title(f"Depth (axis points down), reference {DEPTH_REF:g} m dashed", fontsize=9)
+    axes[1].set_ylabel("pitch [°]")
+    axes[1].set_title("Pitch, positive nose up", fontsize=9)
+    axes[2].set_ylabel("power [kW]")
+    axes[2].set_title("Electrical power of both generators together", fontsize=9)
+    axes[3].set_ylabel("fill [%]")
+    axes[3].set_ylim(-5, 105)
+    axes[3].set_title("Water fill of the chambers (both commanded alike by the controller)", fontsize=9)
+    legend_right(axes[0], "flow speed")
+    finish(fig, axes, "Fig. 4: closed-loop depth control, turbulence intensity 10 %", path)
+
+
+def plot_slides(runs, path):
+    fig, axes = plt.subplots(3, 1, figsize=(10, 8), sharex=True)
+    styles = {0.0: "-", 0.005: "--"}
+    for (shear, ti), colour in zip(SLIDES, colours(len(SLIDES))):
+        r = runs[(shear, ti)]
+        t = r["time"] / 60
+        label = f"shear {shear:g}, TI {100 * ti:.0f} %"
+        kwargs = dict(color=colour, ls=styles[shear], lw=0.8, label=label)
+        axes[0].plot(t, r["depth"], **kwargs)
+        axes[1].plot(t, deg(r["pitch"]), **kwargs)
+        axes[2].plot(t, kw(r["power"]), **kwargs)
+    axes[0].invert_yaxis()
+    axes[0].set_ylabel("depth [m]")
+    axes[0].set_title("Depth (axis points down)", fontsize=9)
+    axes[1].set_ylabel("pitch [°]")
+    axes[1].set_title("Pitch, positive nose up", fontsize=9)
+    axes[2].set_ylabel("power [kW]")
+    axes[2].set_title("Electrical power of both generators together", fontsize=9)
+    legend_right(axes[0], "case")
+    finish(fig, axes, "Slides: turbulence and shear, open loop, 50/50, 1.6 m/s", path)
+
+
+# ------------------------------------------------------------------------------------------------
+# The document
+# ------------------------------------------------------------------------------------------------
+def rewrite_blocks(doc, blocks, stamp):
+    """Replaces the text between `<!-- paper:NAME begin -->` and `<!-- paper:NAME end -->` for
+    each NAME of `blocks`; nothing outside the markers changes."""
+    text = doc.read_text(encoding="utf-8")
+    for name, lines in blocks.items():
+        pattern = re.compile(
+            rf"(<!-- paper:{re.escape(name)} begin -->)(.*?)(<!-- paper:{re.escape(name)} end -->)", re.S
+        )
+        if len(pattern.findall(text)) != 1:
+            raise SystemExit(f"{doc}: expected one pair of paper:{name} begin/end markers")
+        body = "\n".join([stamp, "", *lines])
+        text = pattern.sub(lambda m: f"{m.group(1)}\n{body}\n{m.group(3)}", text)
+    doc.write_text(text, encoding="utf-8")
+
+
+# ------------------------------------------------------------------------------------------------
+def parse_args():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--fmu", type=pathlib.Path, default=ROOT / "target/fmu/DualRotorOCT.fmu")
+    parser.add_argument("--out", type=pathlib.Path, default=ROOT / "target/paper")
+    parser.add_argument("--doc", type=pathlib.Path, help="the page whose paper:... blocks are rewritten")
+    parser.add_argument(
+        "--figures", type=pathlib.Path, help="where the figures are copied for the doc (default: figures/ beside --doc)"
+    )
+    parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="worker processes")
+    return parser.parse_args()
+
+
+def main():
+    began = time.perf_counter()
+    args = parse_args()
+    if not args.fmu.is_file():
+        raise SystemExit(f"{args.fmu} is missing: run `cargo xtask fmu` first")
+    model_description = read_model_description(str(args.fmu))
+    outputs = [v.name for v in model_description.modelVariables if v.causality == "output"]
+    experiment = model_description.defaultExperiment
+    step = float(experiment.stepSize) if experiment is not None and experiment.stepSize else 0.1
+    if not np.isclose(SAMPLE / step, round(SAMPLE / step)):
+        raise SystemExit(f"the communication step {step:g} s does not divide the {SAMPLE:g} s sampling")
+    args.out.mkdir(parents=True, exist_ok=True)
+
+    all_cases = cases()
+    unzipdir = tempfile.mkdtemp(prefix="paper_fmu_")
+    runs = {}
+    cpu = 0.0
+    try:
+        extract(str(args.fmu), unzipdir)  # once, for every worker
+        jobs = [(case, unzipdir, step, outputs, args.out) for case in all_cases]
+        print(
+            f"{len(jobs)} cases of {STOP_TIME:g} s, communication step {step:g} s, "
+            f"{args.jobs} worker processes"
+        )
+        with multiprocessing.Pool(processes=args.jobs) as pool:
+            for done, (case, samples, messages, seconds) in enumerate(pool.imap_unordered(simulate, jobs), 1):
+                runs.setdefault(case["group"], {})[case["key"]] = samples
+                if any("no static equilibrium" in message for _, message in messages):
+                    FALLBACK.add((case["group"], case["key"]))
+                cpu += seconds
+                print(f"  [{done:2d}/{len(jobs)}] {case['name']:<28} {seconds:5.1f} s")
+                for label, message in messages:
+                    print(f"      [{label}] {message}")
+    finally:
+        shutil.rmtree(unzipdir, ignore_errors=True)
+
+    figures = {
+        "table3": plot_table3,
+        "fig3": plot_fig3,
+        "fig4": plot_fig4,
+        "slides": plot_slides,
+    }
+    pngs = []
+    for name, draw in figures.items():
+        path = args.out / f"{name}.png"
+        draw(runs[name], path)
+        pngs.append(path)
+        print(f"wrote {path}")
+
+    blocks = {
+        "table3": table3_block(runs["table3"]),
+        "fig3": fig3_block(runs["fig3"]),
+        "closed-loop": closed_loop_block(runs["fig4"]),
+        "slides": slides_block(runs["slides"]),
+        "figures": figures_block(list(figures)),
+    }
+    for name, lines in blocks.items():
+        print(f"\n[paper:{name}]")
+        print("\n".join(lines))
+
+    if args.doc is not None:
+        figure_dir = args.figures or args.doc.parent / "figures"
+        figure_dir.mkdir(parents=True, exist_ok=True)
+        for png in pngs:
+            shutil.copy2(png, figure_dir / png.name)
+        stamp = (
+            f"*Generated by `cargo xtask paper` on {datetime.date.today().isoformat()}; "
+            "do not edit between the markers.*"
+        )
+        rewrite_blocks(args.doc, blocks, stamp)
+        print(f"\nrewrote the paper:... blocks of {args.doc}; figures copied to {figure_dir}")
+
+    print(f"wrote {len(all_cases)} CSVs to {args.out}")
+    print(
+        f"python/paper.py: wall time {time.perf_counter() - began:.1f} s "
+        f"({cpu:.1f} s of simulation over {args.jobs} processes)"
+    )
+
+
+if __name__ == "__main__":
+    main()
