@@ -1,0 +1,69 @@
+//! The default solver step against a step four times smaller: depth, pitch and power agree
+//! within 1 % over the baseline with a ballast step and over a turbulent run.
+
+use dual_rotor_oct::fmi::values::Values;
+use dual_rotor_oct::model::{Inputs, Simulation};
+
+/// Depth, pitch and total power every second of a 300 s run at `step`.
+fn run(step: f64, turbulence: f64, fill_step: bool) -> Vec<[f64; 3]> {
+    let mut p = Values::start().parameters();
+    p.solver_step = step;
+    p.turbulence_intensity = turbulence;
+    let inputs = Values::start().inputs();
+    let (mut sim, _) = Simulation::new(p, inputs.clone(), 0.0).unwrap();
+    (0..300)
+        .map(|t| {
+            if fill_step && t == 30 {
+                sim.set_inputs(Inputs {
+                    fill_fore: 0.6,
+                    fill_aft: 0.4,
+                    ..inputs.clone()
+                });
+            }
+            sim.advance(1.0).unwrap();
+            let o = sim.outputs();
+            [o.depth, o.pitch, o.rotors[0].power + o.rotors[1].power]
+        })
+        .collect()
+}
+
+fn compare(turbulence: f64, fill_step: bool) {
+    let coarse = run(0.02, turbulence, fill_step);
+    let fine = run(0.005, turbulence, fill_step);
+    let range = |k: usize| {
+        let v = fine.iter().map(|r| r[k]);
+        v.clone().fold(f64::MIN, f64::max) - v.fold(f64::MAX, f64::min)
+    };
+    let worst = |k: usize| {
+        coarse
+            .iter()
+            .zip(&fine)
+            .map(|(c, f)| (c[k] - f[k]).abs())
+            .fold(0.0, f64::max)
+    };
+    let mean_power = fine.iter().map(|r| r[2]).sum::<f64>() / fine.len() as f64;
+    let (depth, pitch, power) = (worst(0), worst(1), worst(2));
+    eprintln!(
+        "TI {turbulence}, fill step {fill_step}: worst difference depth {depth:.4} m (range {:.2} m), pitch {:.4}° (range {:.2}°), power {:.2} kW (mean {:.1} kW)",
+        range(0),
+        pitch.to_degrees(),
+        range(1).to_degrees(),
+        power / 1e3,
+        mean_power / 1e3
+    );
+    // 1 % of the quantity's size: the depth itself, the pitch's excursion over the run, the
+    // mean power.
+    assert!(depth < 0.01 * fine[0][0], "depth {depth} m");
+    assert!(pitch < 0.01 * range(1).max(1f64.to_radians()), "pitch {pitch} rad");
+    assert!(power < 0.01 * mean_power, "power {power} W");
+}
+
+#[test]
+fn default_step_agrees_with_a_four_times_smaller_one_after_a_ballast_step() {
+    compare(0.0, true);
+}
+
+#[test]
+fn default_step_agrees_with_a_four_times_smaller_one_in_turbulence() {
+    compare(0.1, false);
+}
