@@ -38,7 +38,9 @@ fn main() {
         fill_aft: 0.5,
         depth_ref: 75.0,
     };
-    println!("whole model (two rotors of 15 elements per blade with dynamic wake, wing, hull, cable),");
+    println!(
+        "whole model (two rotors of 15 elements per blade with dynamic wake, wing, hull, cable),"
+    );
     println!("1.6 m/s, 50/50, solver_step 0.02 s, 1 s communication steps");
     println!(
         "{:>9} {:>6} {:>14} {:>16} {:>16}",

@@ -10,9 +10,7 @@ use crate::physics::constants::GRAVITY;
 use crate::physics::controller::DepthController;
 use crate::physics::flow::Flow;
 use crate::physics::frames;
-use crate::physics::hull::{
-    Hull, NACELLE_Y, TANK_DIAMETER, WING_CHORD, WING_SPAN, WING_THICKNESS,
-};
+use crate::physics::hull::{Hull, NACELLE_Y, TANK_DIAMETER, WING_CHORD, WING_SPAN, WING_THICKNESS};
 use crate::physics::integrator::rk4;
 use crate::physics::kinematics::BodyMotion;
 use crate::physics::mass::{DryBody, MassProperties};
@@ -647,7 +645,11 @@ impl Simulation {
                 self.cable
                     .point_at(k as f64 / (CABLE_SHAPE_POINTS - 1) as f64)
             }),
-            wing: self.wing.loads(&motion(&self.flow, self.time, &s)),
+            wing: if self.options.wing {
+                self.wing.loads(&motion(&self.flow, self.time, &s))
+            } else {
+                WingLoads::default()
+            },
             rotors: {
                 let l = self.rotor_loads(self.time, &s);
                 [0, 1].map(|k| RotorOutputs::new(&l[k], self.rotors[k].speed))

@@ -51,24 +51,28 @@ fn sheared_equilibrium_sits_where_the_profile_says() {
     let start = sim.outputs();
     sim.advance(60.0).unwrap();
     let end = sim.outputs();
-    assert!((end.depth - start.depth).abs() < 0.1, "{} → {}", start.depth, end.depth);
+    assert!(
+        (end.depth - start.depth).abs() < 0.1,
+        "{} → {}",
+        start.depth,
+        end.depth
+    );
     assert!((end.pitch - start.pitch).abs() < 0.1f64.to_radians());
     // The shear moves the equilibrium (72.95 m against 75.15 m without it: the hubs sit above
     // the reference depth, in faster water), and the hubs see the profile's speed there.
-    let level = Simulation::new(
-        Values::start().parameters(),
-        Values::start().inputs(),
-        0.0,
-    )
-    .unwrap()
-    .0
-    .outputs();
+    let level = Simulation::new(Values::start().parameters(), Values::start().inputs(), 0.0)
+        .unwrap()
+        .0
+        .outputs();
     assert!((start.depth - level.depth).abs() > 1.0);
     let hub_depth = start.depth + HUBS[0].z * start.pitch.cos() - HUBS[0].x * start.pitch.sin();
     let u = 1.6 - 0.002 * (hub_depth - 75.0);
-    assert!((start.hub_flow_speed[0] - u).abs() < 1e-9, "{} vs {u}", start.hub_flow_speed[0]);
+    assert!(
+        (start.hub_flow_speed[0] - u).abs() < 1e-9,
+        "{} vs {u}",
+        start.hub_flow_speed[0]
+    );
 }
-
 
 fn turbulent(seed: u64) -> Simulation {
     let mut p = Values::start().parameters();
@@ -98,7 +102,9 @@ fn a_seed_fixes_the_turbulent_run_and_another_seed_changes_it() {
     assert!(power_difference > 1e3, "seed 8 vs 7: {power_difference} W");
     // And the field does reach the rotors: the power fluctuates.
     let p: Vec<f64> = a.iter().map(|r| r[2]).collect();
-    let (lo, hi) = p.iter().fold((f64::MAX, f64::MIN), |(l, h), &x| (l.min(x), h.max(x)));
+    let (lo, hi) = p
+        .iter()
+        .fold((f64::MAX, f64::MIN), |(l, h), &x| (l.min(x), h.max(x)));
     // (measured: 4.9 % of the top value within this first minute)
     assert!(hi - lo > 0.02 * hi, "power range {lo}..{hi} W");
 }
@@ -112,6 +118,10 @@ fn a_stored_turbulent_run_resumes_bit_for_bit() {
     let blob = postcard::to_stdvec(&sim).unwrap();
     let mut restored: Simulation = postcard::from_bytes(&blob).unwrap();
     restored.restore_tables().unwrap();
-    assert!(blob.len() < 100_000, "the state carries the spec, not the field: {} B", blob.len());
+    assert!(
+        blob.len() < 100_000,
+        "the state carries the spec, not the field: {} B",
+        blob.len()
+    );
     assert_eq!(record(&mut sim, 30), record(&mut restored, 30));
 }

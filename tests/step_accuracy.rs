@@ -54,7 +54,10 @@ fn compare(turbulence: f64, fill_step: bool) {
     // 1 % of the quantity's size: the depth itself, the pitch's excursion over the run, the
     // mean power.
     assert!(depth < 0.01 * fine[0][0], "depth {depth} m");
-    assert!(pitch < 0.01 * range(1).max(1f64.to_radians()), "pitch {pitch} rad");
+    assert!(
+        pitch < 0.01 * range(1).max(1f64.to_radians()),
+        "pitch {pitch} rad"
+    );
     assert!(power < 0.01 * mean_power, "power {power} W");
 }
 

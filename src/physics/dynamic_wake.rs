@@ -118,7 +118,11 @@ mod tests {
     fn the_update_converges_with_the_interval_and_is_exact_in_steady_state() {
         let (t1, t2) = (6.0, 1.2);
         // Induced velocity 3 s after the step, with update intervals 0.1, 0.05, 0.025 s.
-        let at3 = |dt: f64| step_response(dt, (3.0 / dt).round() as usize, t1, t2).pop().unwrap();
+        let at3 = |dt: f64| {
+            step_response(dt, (3.0 / dt).round() as usize, t1, t2)
+                .pop()
+                .unwrap()
+        };
         let (a, b, c) = (at3(0.1), at3(0.05), at3(0.025));
         let order = ((a - b) / (b - c)).abs().log2();
         assert!(order > 0.8, "observed order {order}: {a} {b} {c}");

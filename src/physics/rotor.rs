@@ -191,7 +191,11 @@ impl Rotor {
     }
 
     /// Calls `f` with each element's index, data and inflow.
-    fn each_element(&self, motion: &BodyMotion, mut f: impl FnMut(usize, usize, &BladeElement, &ElementInflow)) {
+    fn each_element(
+        &self,
+        motion: &BodyMotion,
+        mut f: impl FnMut(usize, usize, &BladeElement, &ElementInflow),
+    ) {
         let axis = Vector3::x() * self.sense;
         let downstream = -Vector3::x();
         let b = self.geometry.blades;
@@ -227,8 +231,8 @@ impl Rotor {
         (u.y.hypot(u.z)).atan2((-u.x).max(0.0))
     }
 
-    /// Quasi-steady induced velocities of every element, with each element's solution, and the
-    /// rotor's mean axial induction and inflow (weighted by annulus area).
+    /// Quasi-steady induced velocities of every element (to `out`, by element index), and the
+    /// wetted disc's mean axial induction and inflow (weighted by annulus area).
     fn quasi_steady(
         &mut self,
         motion: &BodyMotion,
@@ -239,10 +243,14 @@ impl Rotor {
         let geometry = self.geometry;
         let mut phi = std::mem::take(&mut self.phi);
         self.each_element(motion, |_, j, e, f| {
+            if !f.wet {
+                out(j, Vector2::zeros());
+                return;
+            }
             let weight = e.radius * e.width;
             w_sum += weight;
             v_sum += weight * f.vx;
-            if !f.wet || f.vx <= 0.0 || f.vy <= 0.0 {
+            if f.vx <= 0.0 || f.vy <= 0.0 {
                 out(j, Vector2::zeros());
                 return;
             }
@@ -256,13 +264,20 @@ impl Rotor {
             out(j, Vector2::new(-s.a * f.vx, s.a_prime * f.vy));
         });
         self.phi = phi;
+        if w_sum == 0.0 {
+            return (0.0, 0.0);
+        }
         (a_sum / w_sum, v_sum / w_sum)
     }
 
     /// Advances the induced velocities over `dt` towards the quasi-steady solution for the
     /// present motion.
     pub fn update_wake(&mut self, motion: &BodyMotion, dt: f64) {
-        self.apply_wake(motion, |e, w, tau1, tau2| e.advance(dt, w, tau1, tau2), true);
+        self.apply_wake(
+            motion,
+            |e, w, tau1, tau2| e.advance(dt, w, tau1, tau2),
+            true,
+        );
     }
 
     /// Sets the induced velocities to the quasi-steady solution for the present motion: the
@@ -311,16 +326,20 @@ impl Rotor {
         let gamma = self.misalignment(motion);
         let tip = self.geometry.tip;
         self.each_element(motion, |k, j, e, f| {
+            if !f.wet {
+                return;
+            }
             let weight = e.radius * e.width;
             weights += weight;
             out.inflow += weight * f.vx;
-            let w = self.wake[j].induced;
-            // Glauert's skew acts on the disc, so it follows the blade's present azimuth.
-            let skew = dynamic_wake::skew_factor(e.radius / tip, f.cos_downwind, gamma, self.a_mean);
-            let (vx, vy) = (f.vx + w.x * skew, f.vy + w.y);
-            if !f.wet || f.vx <= 0.0 || f.vy <= 0.0 {
+            if f.vx <= 0.0 || f.vy <= 0.0 {
                 return;
             }
+            let w = self.wake[j].induced;
+            // Glauert's skew acts on the disc, so it follows the blade's present azimuth.
+            let skew =
+                dynamic_wake::skew_factor(e.radius / tip, f.cos_downwind, gamma, self.a_mean);
+            let (vx, vy) = (f.vx + w.x * skew, f.vy + w.y);
             let phi = vx.atan2(vy);
             let (cl, cd) = e.coefficients(phi - e.twist);
             let (sp, cp) = phi.sin_cos();
@@ -334,7 +353,10 @@ impl Rotor {
                 out.root_edge += tangential * (e.radius - hub);
             }
         });
-        out.inflow /= weights;
+        // The disc-averaged axial inflow of the wetted elements.
+        if weights > 0.0 {
+            out.inflow /= weights;
+        }
         out.generator_torque = self.generator_torque;
         // The shaft passes the hydrodynamic torque to the generator, not to the body: the body
         // feels the generator's reaction instead (seed §2.2).
@@ -360,7 +382,8 @@ impl Rotor {
         };
         let next = b.signum() * root(b.abs());
         self.azimuth = (self.azimuth + 0.5 * dt * (self.speed + next)).rem_euclid(2.0 * PI);
-        self.generator_torque = e * self.generator_torque + (1.0 - e) * self.gain * next * next.abs();
+        self.generator_torque =
+            e * self.generator_torque + (1.0 - e) * self.gain * next * next.abs();
         self.speed = next;
     }
 
@@ -508,7 +531,11 @@ mod tests {
         }
         let expected = law * (1.0 - (-GENERATOR_LAG_RATE * t).exp());
         assert!((r.speed - 1.5).abs() < 1e-9);
-        assert!((r.generator_torque - expected).abs() < 1e-3 * law, "{} vs {expected}", r.generator_torque);
+        assert!(
+            (r.generator_torque - expected).abs() < 1e-3 * law,
+            "{} vs {expected}",
+            r.generator_torque
+        );
     }
 
     #[test]
@@ -531,7 +558,11 @@ mod tests {
         let blade = fau_20m_blade(15).unwrap();
         let steady = steady_rotor(&blade, &G, WATER_DENSITY, 1.8, omega, 0.0);
         let last = *thrust.last().unwrap();
-        assert!((last - steady.thrust).abs() < 1e-4 * steady.thrust, "{last} vs {}", steady.thrust);
+        assert!(
+            (last - steady.thrust).abs() < 1e-4 * steady.thrust,
+            "{last} vs {}",
+            steady.thrust
+        );
         // Disc-mean induction of the settled new state, for τ1.
         let mut settled = rotor(1.0, 0.0);
         settled.speed = omega;
