@@ -333,7 +333,10 @@ fn xml(t: &Table, guid: &str) -> String {
 }
 
 const LOG_CATEGORIES: [(&str, &str); 5] = [
-    ("logEvents", "What the model decides on its own, e.g. the depth controller taking over the fills"),
+    (
+        "logEvents",
+        "What the model decides on its own, e.g. the depth controller taking over the fills",
+    ),
     ("logStatusWarning", "Calls that return fmi2Warning"),
     ("logStatusError", "Calls that return fmi2Error"),
     ("logStatusFatal", "Calls that return fmi2Fatal"),
