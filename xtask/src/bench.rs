@@ -1,13 +1,50 @@
-//! `cargo xtask bench`: the model's real-time factors, in release.
+//! `cargo xtask bench`: the model's real-time factors, in release (about a minute on two cores
+//! once built, 3–4 minutes from a cold target directory; `docs/performance.md` records and reads
+//! the numbers):
+//!
+//! 1. `examples/realtime_factor.rs`: the whole model at 10/20/40 cable segments and with
+//!    turbulence, the start's cost and the cable's own cost per simulated second;
+//! 2. `benches/cost_curves.rs`: the real-time factor of the turbulent model against
+//!    `cable_segments` and `blade_elements`, the cost per solver step and its fitted slopes, and
+//!    the turbulence field's generation as a share of a 20-minute run;
+//! 3. `python/bench.py`: 20 minutes of the turbulent model through FMPy's simulate_fmu on the
+//!    packaged FMU, the figure the performance targets are stated for.
+//!
+//! The per-module costs are criterion benchmarks of their own: `cargo bench --bench modules`.
 
-use crate::{cargo, exec, Result};
+use crate::{cargo, exec, root, setup, Result};
+use std::process::Command;
+use std::time::Instant;
 
 pub fn run() -> Result {
+    let clock = Instant::now();
+    section("real-time factors (examples/realtime_factor.rs)");
     exec(cargo().args([
         "run",
         "--release",
         "--quiet",
         "--example",
         "realtime_factor",
-    ]))
+    ]))?;
+
+    section("cost curves (benches/cost_curves.rs)");
+    exec(cargo().args(["bench", "--quiet", "--bench", "cost_curves"]))?;
+
+    section("through the FMU with FMPy (python/bench.py)");
+    setup::run()?;
+    let fmu = crate::fmu::run()?;
+    exec(
+        Command::new(setup::venv_python())
+            .current_dir(root())
+            .arg(root().join("python/bench.py"))
+            .arg("--fmu")
+            .arg(&fmu),
+    )?;
+    eprintln!("xtask: bench took {:.0} s", clock.elapsed().as_secs_f64());
+    Ok(())
+}
+
+fn section(title: &str) {
+    // Flushed by println's line buffering before the child process writes.
+    println!("\n== {title}");
 }

@@ -24,7 +24,8 @@ commands:
   demo    setup + fmu, then simulate the default scenario into target/demo/;
           NAME=VALUE arguments set start values (e.g. turbulence_intensity=0.1)
   test    setup + fmu, then cargo test --workspace and pytest python/tests
-  bench   real-time factors of the model and the cable's cost (release build)
+  bench   real-time factors (Rust and through FMPy, 20 min at TI 10 %), cost curves against
+          cable_segments and blade_elements, the turbulence field's share (docs/performance.md)
   paper   setup + fmu, then the seed paper's cases (Table 3, Fig. 3, Fig. 4, slides) through
           FMPy into target/paper/; rewrites the generated blocks of docs/validation.md";
 

@@ -1,0 +1,238 @@
+//! What one solver step (0.02 s) of the model spends in each module, through the crate's public
+//! API: `cargo bench --bench modules` (criterion, release profile). A step of `Simulation::advance`
+//! evaluates, per 0.02 s:
+//!
+//! - both rotors' loads once (`Rotor::loads` ×2, held over the RK4 stages), and their dynamic
+//!   wake every `WAKE_INTERVAL` = 0.1 s (`Rotor::update_wake` ×2 per five steps);
+//! - the body's other loads four times (`Simulation::loads`, one per RK4 stage: gravity,
+//!   buoyancy, hull drag, the wing, the cable's top force);
+//! - the cable once (`Cable::advance` over 0.02 s, sub-cycled);
+//! - the flow wherever one of these samples it (`Flow::velocity`).
+//!
+//! `docs/performance.md` adds these up against the whole step (`model/advance_0.02s_*`).
+//! Wall-clock figures on a shared machine: compare ratios.
+
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
+use dual_rotor_oct::fmi::values::Values;
+use dual_rotor_oct::model::{Parameters, Simulation, HUBS};
+use dual_rotor_oct::physics::bem::RotorGeometry;
+use dual_rotor_oct::physics::cable::{Cable, CableProperties};
+use dual_rotor_oct::physics::flow::Flow;
+use dual_rotor_oct::physics::frames;
+use dual_rotor_oct::physics::hull::Hull;
+use dual_rotor_oct::physics::kinematics::BodyMotion;
+use dual_rotor_oct::physics::polar::Polar;
+use dual_rotor_oct::physics::rotor::{torque_gain, Rotor};
+use dual_rotor_oct::physics::rotor_blade::{fau_20m_blade, BladeElement, HUB_RADIUS, TIP_RADIUS};
+use dual_rotor_oct::physics::turbulence::TurbulenceSpec;
+use dual_rotor_oct::physics::wing::Wing;
+use nalgebra::Vector3;
+use std::hint::black_box;
+use std::sync::Arc;
+use std::time::Duration;
+
+/// The solver step and the wake interval of the model (`model::WAKE_INTERVAL`).
+const STEP: f64 = 0.02;
+const WAKE_INTERVAL: f64 = 0.1;
+/// The body's reference point at the baseline depth, level, facing the current.
+const BODY: Vector3<f64> = Vector3::new(0.0, 0.0, 75.0);
+
+fn uniform() -> Flow {
+    Flow::uniform(1.6)
+}
+
+/// The default turbulent current: TI 10 % (FAU three-component), seed 1, the grid centred on
+/// the hubs' depth, frozen from the body's position.
+fn turbulent() -> Flow {
+    let mut flow = Flow::uniform(1.6);
+    flow.set_turbulence(TurbulenceSpec {
+        intensity: 0.1,
+        seed: 1,
+        mean_speed: 1.6,
+        x0: BODY.x,
+        centre_depth: BODY.z + HUBS[0].z,
+    })
+    .unwrap();
+    flow
+}
+
+/// The body held still at `BODY` at time `t`.
+fn motion(flow: &Flow, t: f64) -> BodyMotion<'_> {
+    BodyMotion {
+        position: BODY,
+        rot: frames::body_to_earth(&frames::attitude(0.0, 0.0, 0.0)),
+        velocity: Vector3::zeros(),
+        rate: Vector3::zeros(),
+        flow,
+        time: t,
+    }
+}
+
+/// The starboard rotor of the model (15 elements per blade), at its torque balance in `flow`
+/// with a settled wake.
+fn rotor(flow: &Flow) -> Rotor {
+    let blade: Arc<[BladeElement]> = fau_20m_blade(15).unwrap().into();
+    let geometry = RotorGeometry {
+        blades: 3,
+        hub: HUB_RADIUS,
+        tip: TIP_RADIUS,
+    };
+    let mut r = Rotor::new(blade, geometry, HUBS[0], 1.0, torque_gain(TIP_RADIUS));
+    r.balance(&motion(flow, 0.0));
+    r
+}
+
+fn rotor_benches(c: &mut Criterion) {
+    let mut g = c.benchmark_group("rotor");
+    for (name, flow) in [("uniform", uniform()), ("turbulent", turbulent())] {
+        // Loads at the present induction: what each solver step asks of each rotor. The spin
+        // and the clock move on so that every call sees a new azimuth and a new flow.
+        let mut r = rotor(&flow);
+        let mut t = 0.0;
+        g.bench_function(BenchmarkId::new("loads", name), |b| {
+            b.iter(|| {
+                t += STEP;
+                let l = r.loads(black_box(&motion(&flow, t)));
+                r.advance_spin(STEP, l.aero_torque);
+                l.thrust
+            })
+        });
+        // One wake update: the quasi-steady BEM solve of every element (warm-started) and the
+        // Øye filters, every 0.1 s.
+        let mut r = rotor(&flow);
+        let mut t = 0.0;
+        g.bench_function(BenchmarkId::new("update_wake", name), |b| {
+            b.iter(|| {
+                t += WAKE_INTERVAL;
+                r.update_wake(black_box(&motion(&flow, t)), WAKE_INTERVAL);
+                r.azimuth += 0.9;
+            })
+        });
+    }
+    g.finish();
+}
+
+fn wing_and_hull_benches(c: &mut Criterion) {
+    let mut g = c.benchmark_group("body");
+    let flow = uniform();
+    let wing = Wing::new(Polar::wing().unwrap(), 1.1, 15.0, 5.0, 0.6);
+    g.bench_function("wing_loads", |b| {
+        b.iter(|| wing.loads(black_box(&motion(&flow, 0.0))).lift)
+    });
+    let hull = Hull::baseline();
+    g.bench_function("hull_drag", |b| {
+        b.iter(|| hull.drag(black_box(&motion(&flow, 0.0))).force.x)
+    });
+    g.finish();
+}
+
+/// The cable of the baseline (607 m, anchor on the seabed at 325 m, top at the baseline's
+/// attachment point) in its static shape under the current.
+fn cable(segments: usize, flow: &Flow) -> (Cable, Vector3<f64>) {
+    let props = CableProperties::baseline(607.0);
+    let anchor = Vector3::new(0.0, 0.0, 325.0);
+    let top = Vector3::new(500.0, 0.0, 77.0);
+    let nodes = Cable::catenary_shape(&props, &anchor, &top, segments).unwrap();
+    let mut cable = Cable::new(props, &nodes, 325.0);
+    cable.solve_static(flow, 0.0, 1e-9).unwrap();
+    (cable, top)
+}
+
+fn cable_benches(c: &mut Criterion) {
+    let mut g = c.benchmark_group("cable");
+    let flow = uniform();
+    for segments in [20, 40, 80] {
+        // One body step: the sub-cycled explicit integration with the top held.
+        let (mut cable, top) = cable(segments, &flow);
+        let mut t = 0.0;
+        g.bench_function(BenchmarkId::new("advance_0.02s", segments), |b| {
+            b.iter(|| {
+                t += STEP;
+                cable.advance(STEP, &top, &top, black_box(&flow), t);
+            })
+        });
+    }
+    // The force on the body, once per RK4 stage.
+    let (cable, top) = cable(20, &flow);
+    g.bench_function(BenchmarkId::new("top_force", 20), |b| {
+        b.iter(|| cable.top_force(black_box(&top), &Vector3::zeros(), &flow, 0.0))
+    });
+    g.finish();
+}
+
+fn flow_benches(c: &mut Criterion) {
+    let mut g = c.benchmark_group("flow");
+    // Points spread over the starboard rotor's disc and times over a minute, as the rotors'
+    // elements sample the flow; computed beforehand so that only the sampling is timed.
+    let points: Vec<(Vector3<f64>, f64)> = (0..64)
+        .map(|k| {
+            let a = k as f64 * 0.7;
+            let r = 1.5 + 8.5 * (k % 8) as f64 / 7.0;
+            let p = Vector3::new(3.0, 19.1 + r * a.cos(), 75.57 + r * a.sin());
+            (p, k as f64 * 0.93)
+        })
+        .collect();
+    for (name, flow) in [("uniform", uniform()), ("turbulent", turbulent())] {
+        let mut k = 0usize;
+        g.bench_function(BenchmarkId::new("velocity", name), |b| {
+            b.iter(|| {
+                k = (k + 1) & 63;
+                let (p, t) = &points[k];
+                flow.velocity(black_box(p), black_box(*t))
+            })
+        });
+    }
+    g.finish();
+}
+
+/// The FMU's default parameters, with `turbulence_intensity` set.
+fn parameters(turbulence: f64) -> Parameters {
+    Parameters {
+        turbulence_intensity: turbulence,
+        ..Values::start().parameters()
+    }
+}
+
+fn model_benches(c: &mut Criterion) {
+    let mut g = c.benchmark_group("model");
+    for (name, turbulence) in [("laminar", 0.0), ("turbulent", 0.1)] {
+        let (mut sim, warning) =
+            Simulation::new(parameters(turbulence), Values::start().inputs(), 0.0).unwrap();
+        assert!(warning.is_none(), "{warning:?}");
+        // Parts of a step at the model's present state: both rotors' loads (once per step) and
+        // the rest of the body's loads (once per RK4 stage, four per step).
+        let body = sim.body();
+        let t = sim.time();
+        g.bench_function(BenchmarkId::new("rotor_loads_both", name), |b| {
+            b.iter(|| sim.rotor_loads(black_box(t), black_box(&body)))
+        });
+        g.bench_function(BenchmarkId::new("body_loads_one_stage", name), |b| {
+            b.iter(|| sim.loads(black_box(t), black_box(&body)))
+        });
+        // What the FMU adds after each communication step: every output from the state.
+        g.bench_function(BenchmarkId::new("outputs", name), |b| {
+            b.iter(|| sim.outputs())
+        });
+        // The whole step, run on from the static start (the turbulent field repeats after an
+        // hour, so the state stays representative however many steps criterion takes).
+        g.bench_function(BenchmarkId::new("advance_0.02s", name), |b| {
+            b.iter(|| sim.advance(STEP).unwrap())
+        });
+    }
+    g.finish();
+}
+
+fn config() -> Criterion {
+    // Short windows so that the whole suite runs in about a minute on two cores.
+    Criterion::default()
+        .warm_up_time(Duration::from_millis(500))
+        .measurement_time(Duration::from_secs(2))
+        .sample_size(50)
+}
+
+criterion_group! {
+    name = benches;
+    config = config();
+    targets = rotor_benches, wing_and_hull_benches, cable_benches, flow_benches, model_benches
+}
+criterion_main!(benches);

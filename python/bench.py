@@ -1,0 +1,109 @@
+"""Real-time factor of the packaged FMU through FMPy: 20 minutes of the full model (both rotors,
+15 blade elements, dynamic wake, 20 cable segments, TI 10 %) by simulate_fmu at a 0.1 s
+communication step.
+
+Run by `cargo xtask bench`; by hand: .venv/bin/python python/bench.py [--fmu PATH] [--repeats N]
+
+What each figure includes:
+- load: extracting the FMU, reading its model description and fmi2Instantiate (which loads
+  the shared library), once per process for the first two, per repeat for the last;
+- start: what simulate_fmu does before its first step returns: setting the start values,
+  fmi2EnterInitializationMode/fmi2ExitInitializationMode (the static equilibrium and the
+  turbulence field's generation) and the first 0.1 s doStep;
+- stepping: the other 11,999 doStep calls with FMPy's recorder reading the outputs after each.
+The real-time factor of the run is 1200 s over start + stepping (load excluded); the stepping
+factor leaves the start out too. Repeated, since the machine is shared: best and median.
+"""
+
+import argparse
+import pathlib
+import statistics
+import time
+
+from fmpy import extract, read_model_description, simulate_fmu
+from fmpy.simulation import instantiate_fmu
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+STOP_TIME = 1200.0
+OUTPUT_INTERVAL = 0.1
+START_VALUES = {
+    "blade_elements": 15,
+    "cable_segments": 20,
+    "turbulence_intensity": 0.1,
+}
+
+
+def parse_args():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--fmu", type=pathlib.Path, default=ROOT / "target/fmu/DualRotorOCT.fmu")
+    parser.add_argument("--repeats", type=int, default=3)
+    return parser.parse_args()
+
+
+def run(unzipdir, model_description, output):
+    """One 20-minute run; returns (instantiate, start, stepping) wall times [s]."""
+    clock = time.perf_counter()
+    fmu = instantiate_fmu(unzipdir, model_description, "CoSimulation")
+    instantiate = time.perf_counter() - clock
+    first = []
+
+    def step_finished(_time, _recorder):
+        if not first:
+            first.append(time.perf_counter())
+        return True
+
+    begin = time.perf_counter()
+    result = simulate_fmu(
+        unzipdir,
+        model_description=model_description,
+        fmu_instance=fmu,
+        start_values=START_VALUES,
+        stop_time=STOP_TIME,
+        output_interval=OUTPUT_INTERVAL,
+        output=output,
+        step_finished=step_finished,
+    )
+    end = time.perf_counter()
+    fmu.freeInstance()
+    if abs(result["time"][-1] - STOP_TIME) > 1e-6 or len(result) != round(STOP_TIME / OUTPUT_INTERVAL) + 1:
+        raise SystemExit(f"the run ended at {result['time'][-1]} s with {len(result)} rows")
+    return instantiate, first[0] - begin, end - first[0]
+
+
+def main():
+    args = parse_args()
+    clock = time.perf_counter()
+    unzipdir = extract(str(args.fmu))
+    model_description = read_model_description(unzipdir)
+    unpack = time.perf_counter() - clock
+    outputs = [v.name for v in model_description.modelVariables if v.causality == "output"]
+    print(
+        f"FMPy {STOP_TIME:.0f} s of the full model (both rotors, blade_elements 15, dynamic wake, "
+        f"cable_segments 20, TI 10 %), output_interval {OUTPUT_INTERVAL} s, {args.repeats} repeats"
+    )
+    print(f"load: extract + model description {unpack * 1e3:.0f} ms (once)")
+    steps = STOP_TIME / OUTPUT_INTERVAL - 1
+    header = (
+        f"{'recorded':>18} {'instantiate':>12} {'start':>9} {'stepping':>10} {'per doStep':>11} "
+        f"{'real-time factor':>17} {'(stepping only)':>16}"
+    )
+    for label, output in [(f"all {len(outputs)} outputs", None), ("power only", ["power"])]:
+        print(header)
+        runs = [run(unzipdir, model_description, output) for _ in range(args.repeats)]
+        for instantiate, start, stepping in runs:
+            print(
+                f"{label:>18} {instantiate * 1e3:>9.1f} ms {start:>7.3f} s {stepping:>8.3f} s "
+                f"{stepping / steps * 1e6:>8.1f} µs {STOP_TIME / (start + stepping):>16.0f}× "
+                f"{(STOP_TIME - OUTPUT_INTERVAL) / stepping:>15.0f}×"
+            )
+        totals = sorted(start + stepping for _, start, stepping in runs)
+        stepping = sorted(s for _, _, s in runs)
+        print(
+            f"{label:>18}: real-time factor best {STOP_TIME / totals[0]:.0f}×, median "
+            f"{STOP_TIME / statistics.median(totals):.0f}× (start + stepping, load excluded); "
+            f"stepping only best {(STOP_TIME - OUTPUT_INTERVAL) / stepping[0]:.0f}×"
+        )
+
+
+if __name__ == "__main__":
+    main()
