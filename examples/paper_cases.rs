@@ -5,27 +5,12 @@
 //! Fig. 3: 50/50 fills, flow speed 1.0…2.2 m/s from the start, 20 min. The paper's power is read
 //! as one generator's (REFERENCE.md §1), so it stands next to `power_1`.
 
+use dual_rotor_oct::fmi::values::Values;
 use dual_rotor_oct::model::{Inputs, Outputs, Parameters, Simulation};
 
+/// The FMU's defaults, from the variable table.
 fn parameters() -> Parameters {
-    Parameters {
-        initial_depth: 75.0,
-        solver_step: 0.02,
-        cable_segments: 20,
-        cable_length: 607.0,
-        seabed_depth: 325.0,
-        start_at_equilibrium: true,
-        pump_rate: 0.0,
-        blade_elements: 15,
-        rotor_senses: [1.0, -1.0],
-        current_shear: 0.0,
-        shear_reference_depth: 75.0,
-        turbulence_intensity: 0.0,
-        turbulence_seed: 1,
-        depth_control: false,
-        kp: 1.5,
-        ki: 1e-8,
-    }
+    Values::start().parameters()
 }
 
 /// Final outputs and the peak power of generator 1 of a 1200 s run from the 50/50 start at

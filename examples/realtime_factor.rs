@@ -4,31 +4,19 @@
 //! per simulated second. Wall-clock figures: run on a quiet
 //! machine and compare ratios, not absolute times, between machines.
 
+use dual_rotor_oct::fmi::values::Values;
 use dual_rotor_oct::model::{Inputs, Parameters, Simulation};
 use dual_rotor_oct::physics::cable::{Cable, CableProperties};
 use dual_rotor_oct::physics::flow::Flow;
 use nalgebra::Vector3;
 use std::time::Instant;
 
+/// The FMU's defaults (the variable table's start values) with `segments` and `turbulence`.
 fn parameters(segments: usize, turbulence: f64) -> Parameters {
-    Parameters {
-        initial_depth: 75.0,
-        solver_step: 0.02,
-        cable_segments: segments,
-        cable_length: 607.0,
-        seabed_depth: 325.0,
-        start_at_equilibrium: true,
-        pump_rate: 0.0,
-        blade_elements: 15,
-        rotor_senses: [1.0, -1.0],
-        current_shear: 0.0,
-        shear_reference_depth: 75.0,
-        turbulence_intensity: turbulence,
-        turbulence_seed: 1,
-        depth_control: false,
-        kp: 1.5,
-        ki: 1e-8,
-    }
+    let mut p = Values::start().parameters();
+    p.cable_segments = segments;
+    p.turbulence_intensity = turbulence;
+    p
 }
 
 fn main() {

@@ -1,6 +1,7 @@
 //! The free body of the FMU-foundation issue against hand calculations from seed Tables 1–2.
 
-use dual_rotor_oct::model::{Inputs, Options, Parameters, Simulation};
+use dual_rotor_oct::fmi::values::Values;
+use dual_rotor_oct::model::{Inputs, Options, Simulation};
 use dual_rotor_oct::physics::frames;
 use dual_rotor_oct::physics::hull::BUOYANCY_TRIM_VOLUME;
 use dual_rotor_oct::physics::rigid_body::BodyState;
@@ -33,24 +34,9 @@ fn neutral_fills() -> (f64, f64) {
 
 /// The free body: the cable is built (so the start is well defined) and then unhooked.
 fn simulation(fills: (f64, f64), flow: f64, step: f64) -> Simulation {
-    let p = Parameters {
-        initial_depth: 75.0,
-        solver_step: step,
-        cable_segments: 20,
-        cable_length: 607.0,
-        seabed_depth: 325.0,
-        start_at_equilibrium: false,
-        pump_rate: 0.0,
-        blade_elements: 15,
-        rotor_senses: [1.0, -1.0],
-        current_shear: 0.0,
-        shear_reference_depth: 75.0,
-        turbulence_intensity: 0.0,
-        turbulence_seed: 1,
-        depth_control: false,
-        kp: 1.5,
-        ki: 1e-8,
-    };
+    let mut p = Values::start().parameters();
+    p.solver_step = step;
+    p.start_at_equilibrium = false;
     let i = Inputs {
         flow_speed: flow,
         fill_fore: fills.0,

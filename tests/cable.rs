@@ -1,6 +1,7 @@
 //! The lumped-mass mooring cable against the closed-form catenary, a taut-string frequency and
 //! its own convergence, and the moored turbine's static start.
 
+use dual_rotor_oct::fmi::values::Values;
 use dual_rotor_oct::model::{Inputs, Parameters, Simulation};
 use dual_rotor_oct::physics::cable::{Cable, CableProperties};
 use dual_rotor_oct::physics::catenary::{self, CatenaryLine};
@@ -182,25 +183,13 @@ fn cable_energy_decays_and_never_grows() {
     assert!(last < 0.2 * start, "no decay: {start} → {last}");
 }
 
+/// The FMU's defaults (the variable table's start values) with `n` segments.
 fn parameters(n: usize, equilibrium: bool) -> Parameters {
-    Parameters {
-        initial_depth: 75.0,
-        solver_step: 0.02,
-        cable_segments: n,
-        cable_length: 607.0,
-        seabed_depth: SEABED,
-        start_at_equilibrium: equilibrium,
-        pump_rate: 0.0,
-        blade_elements: 15,
-        rotor_senses: [1.0, -1.0],
-        current_shear: 0.0,
-        shear_reference_depth: 75.0,
-        turbulence_intensity: 0.0,
-        turbulence_seed: 1,
-        depth_control: false,
-        kp: 1.5,
-        ki: 1e-8,
-    }
+    let mut p = Values::start().parameters();
+    p.cable_segments = n;
+    p.seabed_depth = SEABED;
+    p.start_at_equilibrium = equilibrium;
+    p
 }
 
 /// The seed's baseline: 1.6 m/s, both chambers half full.

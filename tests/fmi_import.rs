@@ -6,15 +6,9 @@ use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common};
 use fmi::fmi2::Fmi2Res;
 use fmi::traits::FmiImport;
-use std::path::PathBuf;
+mod common;
 
-/// The FMU `cargo xtask fmu` writes (DUAL_ROTOR_OCT_FMU overrides it, as for the Python tests).
-fn fmu_path() -> PathBuf {
-    match std::env::var_os("DUAL_ROTOR_OCT_FMU") {
-        Some(path) => PathBuf::from(path),
-        None => PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target/fmu/DualRotorOCT.fmu"),
-    }
-}
+use common::fmu_path;
 
 fn assert_ok(what: &str, result: Result<Fmi2Res, fmi::fmi2::Fmi2Error>) {
     match result {

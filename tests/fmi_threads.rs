@@ -5,14 +5,9 @@
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common};
 use fmi::traits::FmiImport;
-use std::path::PathBuf;
+mod common;
 
-fn fmu_path() -> PathBuf {
-    match std::env::var_os("DUAL_ROTOR_OCT_FMU") {
-        Some(path) => PathBuf::from(path),
-        None => PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target/fmu/DualRotorOCT.fmu"),
-    }
-}
+use common::fmu_path;
 
 /// Depth, pitch and power after each of 60 one-second steps at TI 10 % with `seed`.
 fn run(import: &Fmi2Import, seed: i32) -> Vec<[f64; 3]> {
