@@ -330,8 +330,12 @@ impl Simulation {
             sim.set_body(&body);
             crate::equilibrium::settle(&mut sim, false)?;
         }
-        sim.start_turbulence()?;
+        let still = sim.start_turbulence()?;
         sim.start_controller();
+        let warning = match (warning, still) {
+            (Some(a), Some(b)) => Some(format!("{a}; {b}")),
+            (a, b) => a.or(b),
+        };
         Ok((sim, warning))
     }
 
@@ -354,17 +358,21 @@ impl Simulation {
 
     /// Turbulence joins after the static start, which balances the mean flow: the field is
     /// generated for the mean speed at the start hub depth, centred there and frozen from the
-    /// body's start position. Without a mean current there is nothing to scale it by.
-    fn start_turbulence(&mut self) -> Result<(), String> {
+    /// body's start position. Without a mean current at the start there is no speed to advect
+    /// it with: the run goes on without turbulence, and the reason comes back as a warning.
+    fn start_turbulence(&mut self) -> Result<Option<String>, String> {
         let p = &self.parameters;
         if p.turbulence_intensity <= 0.0 {
-            return Ok(());
+            return Ok(None);
         }
         let b = self.body();
         let centre_depth = b.position.z + HUB_DEPTH;
         let mean_speed = self.flow.mean_speed(centre_depth);
         if mean_speed <= 0.0 {
-            return Ok(());
+            return Ok(Some(format!(
+                "turbulence_intensity {} is ignored: the mean current at the start hub depth is 0, so the frozen field has no speed to be advected with",
+                p.turbulence_intensity
+            )));
         }
         let spec = TurbulenceSpec {
             intensity: p.turbulence_intensity,
@@ -373,7 +381,8 @@ impl Simulation {
             x0: b.position.x,
             centre_depth,
         };
-        self.flow.set_turbulence(spec)
+        self.flow.set_turbulence(spec)?;
+        Ok(None)
     }
 
     pub fn time(&self) -> f64 {

@@ -6,8 +6,9 @@ import math
 
 import numpy as np
 import pytest
+from fmpy.fmi2 import fmi2Warning
 
-from conftest import advance
+from conftest import LOG, advance
 
 
 def start(new_slave, vr, name, intensity, seed=1):
@@ -68,3 +69,15 @@ def test_serialized_turbulent_state_resumes_bit_for_bit(new_slave, vr, output_vr
     second = advance(other, 60.0, 120.0, 0.5, output_vrs)
     assert second == first
     assert len(blob) < 100_000
+
+
+def test_turbulence_without_a_current_is_refused_with_a_warning(new_slave, vr):
+    slave = new_slave("still_turbulent")
+    slave.setupExperiment(startTime=0.0)
+    slave.setReal([vr["turbulence_intensity"], vr["flow_speed"]], [0.1, 0.0])
+    slave.enterInitializationMode()
+    before = len(LOG)
+    status = slave.exitInitializationMode()
+    assert status == fmi2Warning
+    warnings = [r for r in LOG[before:] if r.instance == "still_turbulent" and r.status == fmi2Warning]
+    assert any("turbulence_intensity" in r.message for r in warnings), warnings
