@@ -1,15 +1,18 @@
 //! What an FMU state holds, and its serialized form: a versioned binary blob
 //! `MAGIC (8) | format version (u32 LE) | GUID length (u32 LE) | GUID | payload length (u64 LE) |
-//! payload (postcard of the Core)`. Anything else is refused.
+//! payload (postcard of the Core) | SHA-256 of all that precedes (32)`. Anything else is
+//! refused: the digest catches the flipped bit that would otherwise decode into a wrong state.
 
 use super::state::State;
 use super::values::Values;
 use super::variables::GUID;
 use crate::model::Simulation;
 use serde::{Deserialize, Serialize};
+use sha2::{Digest, Sha256};
 
 const MAGIC: &[u8; 8] = b"DROCTFMU";
-const FORMAT_VERSION: u32 = 1;
+const FORMAT_VERSION: u32 = 2;
+const DIGEST: usize = 32;
 /// No honest payload comes near this; a larger length field is corrupt.
 const MAX_PAYLOAD: u64 = 1 << 30;
 
@@ -53,13 +56,22 @@ impl Core {
         blob.extend_from_slice(GUID.as_bytes());
         blob.extend_from_slice(&(payload.len() as u64).to_le_bytes());
         blob.extend_from_slice(&payload);
+        let digest = Sha256::digest(&blob);
+        blob.extend_from_slice(&digest);
         Ok(blob)
     }
 
     pub fn deserialize(blob: &[u8]) -> Result<Core, String> {
-        let mut r = Reader(blob);
+        if blob.len() < MAGIC.len() + DIGEST {
+            return Err("FMU state is truncated".into());
+        }
+        let (body, digest) = blob.split_at(blob.len() - DIGEST);
+        let mut r = Reader(body);
         if r.take(8)? != MAGIC {
             return Err("not an FMU state of DualRotorOCT (wrong magic)".into());
+        }
+        if Sha256::digest(body).as_slice() != digest {
+            return Err("FMU state is damaged (its SHA-256 does not match)".into());
         }
         let version = u32::from_le_bytes(r.take(4)?.try_into().unwrap());
         if version != FORMAT_VERSION {
@@ -127,19 +139,32 @@ mod tests {
         let mut longer = blob.clone();
         longer.push(0);
         assert!(Core::deserialize(&longer).is_err());
+        // A flipped payload bit decodes (a float changes) but the digest refuses it.
+        let mut flipped = blob.clone();
+        flipped[blob.len() / 2] ^= 4;
+        let refused = Core::deserialize(&flipped).unwrap_err();
+        assert!(refused.contains("SHA-256"), "{refused}");
+        // Each header check, on blobs resealed with a matching digest.
+        let reseal = |mut b: Vec<u8>| {
+            let n = b.len() - DIGEST;
+            let d = Sha256::digest(&b[..n]);
+            b[n..].copy_from_slice(&d);
+            b
+        };
+        let refusal = |b: Vec<u8>| Core::deserialize(&reseal(b)).unwrap_err();
         let mut magic = blob.clone();
         magic[0] ^= 1;
-        assert!(Core::deserialize(&magic).is_err());
+        assert!(refusal(magic).contains("magic"));
         let mut version = blob.clone();
         version[8] = 99;
-        assert!(Core::deserialize(&version).is_err());
+        assert!(refusal(version).contains("version 99"));
         let mut guid = blob.clone();
         guid[17] ^= 1;
-        assert!(Core::deserialize(&guid).is_err());
+        assert!(refusal(guid).contains("GUID"));
         let mut absurd = blob.clone();
         let at = 16 + GUID.len();
         absurd[at..at + 8].copy_from_slice(&u64::MAX.to_le_bytes());
-        assert!(Core::deserialize(&absurd).is_err());
+        assert!(refusal(absurd).contains("absurd"));
         assert!(Core::deserialize(&[]).is_err());
     }
 }
