@@ -523,8 +523,35 @@ impl Simulation {
                 self.time + h
             ));
         }
+        let lowest = self.lowest_point();
+        if lowest > self.parameters.seabed_depth {
+            return Err(format!(
+                "the turbine reached the seabed between t = {} s and t = {} s (its lowest point at {lowest:.2} m, the seabed at {} m): contact of the body with the seabed is not modelled",
+                self.time,
+                self.time + h,
+                self.parameters.seabed_depth
+            ));
+        }
         self.time += h;
         Ok(())
+    }
+
+    /// Depth of the body's lowest point [m]: the hull strips' bottoms and the rotor discs' rims.
+    pub fn lowest_point(&self) -> f64 {
+        let s = self.body();
+        let rot = frames::body_to_earth(&s.attitude);
+        let hull = self
+            .hull
+            .strips
+            .iter()
+            .map(|st| s.position.z + (rot * st.centre).z + 0.5 * st.height)
+            .fold(f64::MIN, f64::max);
+        // A disc of radius R about the shaft a reaches R·√(1 − a_z²) below its hub.
+        let a_z = (rot * Vector3::x()).z;
+        let rim = TIP_RADIUS * (1.0 - a_z * a_z).max(0.0).sqrt();
+        HUBS.iter()
+            .map(|h| s.position.z + (rot * h).z + rim)
+            .fold(hull, f64::max)
     }
 
     /// Both rotors' loads at body state `s` with their present spin and induction.

@@ -1,7 +1,7 @@
 //! The free body of the FMU-foundation issue against hand calculations from seed Tables 1–2.
 
 use dual_rotor_oct::fmi::values::Values;
-use dual_rotor_oct::model::{Inputs, Options, Simulation};
+use dual_rotor_oct::model::{Inputs, Options, Simulation, HUB_DEPTH};
 use dual_rotor_oct::physics::frames;
 use dual_rotor_oct::physics::hull::BUOYANCY_TRIM_VOLUME;
 use dual_rotor_oct::physics::rigid_body::BodyState;
@@ -262,4 +262,30 @@ fn free_body_in_the_current_drifts_and_floats_up() {
         buoyancy / samples
     );
     assert!(o.x > 1200.0, "{o:?}");
+}
+
+#[test]
+fn reaching_the_seabed_stops_the_run_with_the_reason() {
+    // The model carries no contact of the body with the seabed: a turbine driven there must
+    // stop the run and say why rather than sink through. Placed in still water with its rotor
+    // rims 1 m above the seabed and heading down at 3 m/s, it gets there within the next second.
+    let mut p = Values::start().parameters();
+    p.start_at_equilibrium = false;
+    p.initial_depth = 325.0 - 1.0 - 10.0 - HUB_DEPTH;
+    let mut still = Values::start().inputs();
+    still.flow_speed = 0.0;
+    let (mut sim, _) = Simulation::new(p, still, 0.0).unwrap();
+    assert!((sim.lowest_point() - 324.0).abs() < 1e-9);
+    let mut b = sim.body();
+    b.velocity = Vector3::new(0.0, 0.0, 3.0);
+    sim.set_body(&b);
+    let why = sim.advance(1.0).expect_err("the rims pass the seabed");
+    assert!(
+        why.contains("seabed") && why.contains("not modelled"),
+        "{why}"
+    );
+    // The default run stays clear of it: the check costs nothing there.
+    let (mut sim, _) =
+        Simulation::new(Values::start().parameters(), Values::start().inputs(), 0.0).unwrap();
+    assert!(sim.advance(60.0).is_ok());
 }
