@@ -1,13 +1,14 @@
 //! The static start: the moored system's equilibrium for the start inputs, so that a run with
 //! constant inputs shows no start-up transient.
 //!
-//! Unknowns are the body's range and elevation seen from the anchor, and its pitch θ (roll, yaw and y stay
-//! zero: the turbine and its loads are symmetric about the x–z plane in a current along x).
-//! For each trial pose the cable settles into its lumped-mass static shape under the current
-//! (Newton on the node positions, warm-started from the last shape), and the residual is the body's net
-//! horizontal and vertical force and pitch moment at rest. Newton's method with a
-//! finite-difference Jacobian and step halving drives it to zero. With
-//! `start_at_equilibrium = false` only x is solved, at `initial_depth` and level attitude.
+//! Unknowns are the body's range and elevation seen from the anchor, and its pitch θ (roll, yaw
+//! and y stay zero: the turbine and its loads are symmetric about the x–z plane in a current
+//! along x). For each trial pose the rotors spin at their torque balance with a settled wake, the
+//! cable settles into its lumped-mass static shape under the current (Newton on the node
+//! positions, warm-started from the last shape), and the residual is the body's net horizontal
+//! and vertical force and pitch moment at rest. Newton's method with a finite-difference Jacobian
+//! and step halving drives it to zero. With `start_at_equilibrium = false` only x is solved, at
+//! `initial_depth` and level attitude.
 
 use crate::model::Simulation;
 use crate::physics::frames;
