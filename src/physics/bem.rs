@@ -190,8 +190,9 @@ pub fn solve_element(
 
 /// [`solve_element`] warm-started from a previous solution's inflow angle `guess`: secant
 /// steps from it, kept inside the guess's own interval, usually reach the root in three or
-/// four residuals when the inflow has changed little. The root is accepted only once a sign
-/// change brackets it within 1e-9 rad; otherwise it is the full bracketed search.
+/// four residuals when the inflow has changed little. The root is accepted only once the steps
+/// have settled within 1e-9 rad with the residual below 1e-9; otherwise it is the full
+/// bracketed search.
 pub fn solve_element_near(
     e: &BladeElement,
     g: &RotorGeometry,
@@ -223,10 +224,9 @@ pub fn solve_element_near(
         x1 = x2;
         f1 = r(x1);
         if (x1 - x0).abs() < 1e-9 {
-            // Confirm the bracket so that a converged secant never settles off a root.
-            let d = 1e-9_f64.max((x1 - x0).abs());
-            let (a, b) = ((x1 - d).max(lo), (x1 + d).min(hi));
-            if r(a) * r(b) <= 0.0 {
+            // Converged onto a root of this interval's residual (unique there, Ning 2014), or,
+            // if the residual is not small, onto nothing: then the full search.
+            if f1.abs() < 1e-9 {
                 return evaluate(e, g, vx, vy, pitch, x1).1;
             }
             break;
