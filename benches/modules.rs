@@ -15,7 +15,6 @@
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use dual_rotor_oct::fmi::values::Values;
 use dual_rotor_oct::model::{Parameters, Simulation, HUBS};
-use dual_rotor_oct::physics::bem::RotorGeometry;
 use dual_rotor_oct::physics::cable::{Cable, CableProperties};
 use dual_rotor_oct::physics::flow::Flow;
 use dual_rotor_oct::physics::frames;
@@ -23,7 +22,7 @@ use dual_rotor_oct::physics::hull::Hull;
 use dual_rotor_oct::physics::kinematics::BodyMotion;
 use dual_rotor_oct::physics::polar::Polar;
 use dual_rotor_oct::physics::rotor::{torque_gain, Rotor};
-use dual_rotor_oct::physics::rotor_blade::{fau_20m_blade, BladeElement, HUB_RADIUS, TIP_RADIUS};
+use dual_rotor_oct::physics::rotor_blade::{fau_20m_blade, BladeElement, FAU_ROTOR, TIP_RADIUS};
 use dual_rotor_oct::physics::turbulence::TurbulenceSpec;
 use dual_rotor_oct::physics::wing::Wing;
 use nalgebra::Vector3;
@@ -72,11 +71,7 @@ fn motion(flow: &Flow, t: f64) -> BodyMotion<'_> {
 /// with a settled wake.
 fn rotor(flow: &Flow) -> Rotor {
     let blade: Arc<[BladeElement]> = fau_20m_blade(15).unwrap().into();
-    let geometry = RotorGeometry {
-        blades: 3,
-        hub: HUB_RADIUS,
-        tip: TIP_RADIUS,
-    };
+    let geometry = FAU_ROTOR;
     let mut r = Rotor::new(blade, geometry, HUBS[0], 1.0, torque_gain(TIP_RADIUS));
     r.balance(&motion(flow, 0.0));
     r

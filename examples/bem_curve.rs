@@ -3,17 +3,13 @@
 //!
 //! Columns: tsr,cp,ct,thrust_n,torque_nm; λ = 2…16; 3 blades, 30 elements, pitch 0, ρ 1030.
 
-use dual_rotor_oct::physics::bem::{steady_rotor, RotorGeometry};
+use dual_rotor_oct::physics::bem::steady_rotor;
 use dual_rotor_oct::physics::constants::WATER_DENSITY;
-use dual_rotor_oct::physics::rotor_blade::{fau_20m_blade, HUB_RADIUS, TIP_RADIUS};
+use dual_rotor_oct::physics::rotor_blade::{fau_20m_blade, FAU_ROTOR, TIP_RADIUS};
 
 fn main() {
     let blade = fau_20m_blade(30).expect("the shipped blade parses");
-    let geometry = RotorGeometry {
-        blades: 3,
-        hub: HUB_RADIUS,
-        tip: TIP_RADIUS,
-    };
+    let geometry = FAU_ROTOR;
     let speed = 1.6;
     println!("tsr,cp,ct,thrust_n,torque_nm");
     for tsr in 2..=16 {

@@ -3,13 +3,11 @@
 //!
 //!     cargo run --release --example turbulence_stats [-- SEED]
 
+use dual_rotor_oct::physics::field_statistics::{coherence, spectral_slope};
 use dual_rotor_oct::physics::turbulence::{
-    TurbulenceField, TurbulenceSpec, COHERENCE_DECAY, NY, NZ, PERIOD, SAMPLES, SAMPLE_BYTES,
-    SPACING,
+    TurbulenceField, TurbulenceSpec, SAMPLES, SAMPLE_BYTES, SPACING,
 };
 use nalgebra::Vector3;
-use rustfft::num_complex::Complex;
-use rustfft::{FftDirection, FftPlannerScalar};
 use std::hint::black_box;
 use std::time::Instant;
 
@@ -17,87 +15,10 @@ const TI: f64 = 0.10;
 const U: f64 = 1.6;
 const ZC: f64 = 50.0;
 
-fn spectrum(x: &[f32]) -> Vec<Complex<f64>> {
-    let fft = FftPlannerScalar::<f64>::new().plan_fft(x.len(), FftDirection::Forward);
-    let mut buf: Vec<Complex<f64>> = x.iter().map(|&v| Complex::new(v as f64, 0.0)).collect();
-    fft.process(&mut buf);
-    buf
-}
-
 fn std_dev(x: &[f64]) -> f64 {
     let n = x.len() as f64;
     let mean = x.iter().sum::<f64>() / n;
     (x.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / n).sqrt()
-}
-
-/// Least-squares slope of log(band-mean periodogram) against log f, 0.01–0.5 Hz, ten bands
-/// per decade.
-fn slope(x: &[f32]) -> f64 {
-    let spec = spectrum(x);
-    let mut pts = Vec::new();
-    let mut lo = 0.01f64;
-    while lo < 0.5 - 1e-9 {
-        let hi = (lo * 10f64.powf(0.1)).min(0.5);
-        let (mut p, mut lf, mut n) = (0.0, 0.0, 0.0);
-        for (k, z) in spec.iter().enumerate().take(SAMPLES / 2).skip(1) {
-            let f = k as f64 / PERIOD;
-            if f >= lo && f < hi {
-                p += z.norm_sqr();
-                lf += f.ln();
-                n += 1.0;
-            }
-        }
-        pts.push((lf / n, (p / n).ln()));
-        lo = hi;
-    }
-    let n = pts.len() as f64;
-    let mx = pts.iter().map(|p| p.0).sum::<f64>() / n;
-    let my = pts.iter().map(|p| p.1).sum::<f64>() / n;
-    let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
-    let sxx: f64 = pts.iter().map(|p| (p.0 - mx) * (p.0 - mx)).sum();
-    sxy / sxx
-}
-
-/// Pooled band coherence Re(ΣXjXk*)/√(Σ|Xj|²Σ|Xk|²) over all node pairs `dy` nodes apart
-/// along y and all components, and the spectrum-weighted Veers value over the band.
-fn coherence(fld: &TurbulenceField, dy: usize, lo: f64, hi: f64) -> (f64, f64) {
-    let spectra: Vec<Vec<Vec<Complex<f64>>>> = (0..NZ * NY)
-        .map(|m| {
-            (0..3)
-                .map(|c| spectrum(fld.node_series(m % NY, m / NY, c)))
-                .collect()
-        })
-        .collect();
-    let lines: Vec<usize> = (1..SAMPLES / 2)
-        .filter(|&k| {
-            let f = k as f64 / PERIOD;
-            f >= lo && f < hi
-        })
-        .collect();
-    let (mut cross, mut pj, mut pk) = (0.0, 0.0, 0.0);
-    for iz in 0..NZ {
-        for iy in 0..NY - dy {
-            for (a, b) in spectra[iz * NY + iy]
-                .iter()
-                .zip(&spectra[iz * NY + iy + dy])
-            {
-                for &k in &lines {
-                    cross += (a[k] * b[k].conj()).re;
-                    pj += a[k].norm_sqr();
-                    pk += b[k].norm_sqr();
-                }
-            }
-        }
-    }
-    let r = SPACING * dy as f64;
-    let (mut num, mut den) = (0.0, 0.0);
-    for &k in &lines {
-        let f = k as f64 / PERIOD;
-        let s = f.powf(-5.0 / 3.0);
-        num += s * (-COHERENCE_DECAY * r * f / U).exp();
-        den += s;
-    }
-    (cross / (pj * pk).sqrt(), num / den)
 }
 
 fn main() {
@@ -162,13 +83,13 @@ fn main() {
     for (iy, iz, c) in [(4, 2, 0), (6, 2, 0), (4, 2, 2)] {
         println!(
             "spectrum slope 0.01–0.5 Hz, node ({iy}, {iz}) component {c}: {:.4} (−5/3 = −1.6667)",
-            slope(fld.node_series(iy, iz, c))
+            spectral_slope(fld.node_series(iy, iz, c))
         );
     }
 
     for dy in [1, 2] {
         for (lo, hi) in [(0.002, 0.004), (0.005, 0.01), (0.01, 0.02)] {
-            let (est, veers) = coherence(&fld, dy, lo, hi);
+            let (est, veers) = coherence(&fld, dy, 0, lo, hi);
             println!(
                 "coherence r = {:>2} m, {lo:<5}–{hi:<5} Hz: estimate {est:.3}, Veers {veers:.3}, \
                  difference {:+.3}",

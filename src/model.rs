@@ -4,7 +4,6 @@
 //! sum → derivatives. Nothing here allocates after [`Simulation::new`].
 
 use crate::physics::added_mass;
-use crate::physics::bem::RotorGeometry;
 use crate::physics::cable::{Cable, CableProperties};
 use crate::physics::constants::GRAVITY;
 use crate::physics::controller::DepthController;
@@ -17,7 +16,7 @@ use crate::physics::mass::{DryBody, MassProperties};
 use crate::physics::polar::Polar;
 use crate::physics::rigid_body::{self, gyroscopic_moment, BodyState, BodyVector};
 use crate::physics::rotor::{torque_gain, Rotor, RotorLoads};
-use crate::physics::rotor_blade::{fau_20m_blade, BladeElement, HUB_RADIUS, TIP_RADIUS};
+use crate::physics::rotor_blade::{fau_20m_blade, BladeElement, FAU_ROTOR, TIP_RADIUS};
 use crate::physics::tank::BallastTank;
 use crate::physics::turbulence::TurbulenceSpec;
 use crate::physics::wing::{Wing, WingLoads};
@@ -230,13 +229,6 @@ pub struct Simulation {
     mass: MassProperties,
 }
 
-/// The rotor geometry of the FAU 20 m rotor (REFERENCE.md §2).
-const ROTOR_GEOMETRY: RotorGeometry = RotorGeometry {
-    blades: 3,
-    hub: HUB_RADIUS,
-    tip: TIP_RADIUS,
-};
-
 fn blade(elements: usize) -> Result<Arc<[BladeElement]>, String> {
     Ok(fau_20m_blade(elements)?.into())
 }
@@ -290,7 +282,7 @@ impl Simulation {
         let rotors = [0, 1].map(|k| {
             Rotor::new(
                 blade.clone(),
-                ROTOR_GEOMETRY,
+                FAU_ROTOR,
                 HUBS[k],
                 parameters.rotor_senses[k],
                 torque_gain(TIP_RADIUS),

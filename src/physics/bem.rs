@@ -278,13 +278,9 @@ pub fn steady_rotor(
 mod tests {
     use super::*;
     use crate::physics::constants::WATER_DENSITY;
-    use crate::physics::rotor_blade::{fau_20m_blade, HUB_RADIUS, TIP_RADIUS};
+    use crate::physics::rotor_blade::{fau_20m_blade, FAU_ROTOR, TIP_RADIUS};
 
-    const G: RotorGeometry = RotorGeometry {
-        blades: 3,
-        hub: HUB_RADIUS,
-        tip: TIP_RADIUS,
-    };
+    const G: RotorGeometry = FAU_ROTOR;
 
     #[test]
     fn every_element_satisfies_blade_element_and_momentum_together() {

@@ -20,6 +20,7 @@ pub mod catenary;
 pub mod constants;
 pub mod controller;
 pub mod dynamic_wake;
+pub mod field_statistics;
 pub mod flow;
 pub mod frames;
 pub mod hull;

@@ -386,10 +386,6 @@ impl Rotor {
             e * self.generator_torque + (1.0 - e) * self.gain * next * next.abs();
         self.speed = next;
     }
-
-    pub fn elements(&self) -> &[BladeElement] {
-        &self.blade
-    }
 }
 
 #[cfg(test)]
@@ -398,13 +394,9 @@ mod tests {
     use crate::physics::bem::steady_rotor;
     use crate::physics::flow::Flow;
     use crate::physics::frames;
-    use crate::physics::rotor_blade::{fau_20m_blade, HUB_RADIUS, TIP_RADIUS};
+    use crate::physics::rotor_blade::{fau_20m_blade, FAU_ROTOR, HUB_RADIUS, TIP_RADIUS};
 
-    const G: RotorGeometry = RotorGeometry {
-        blades: 3,
-        hub: HUB_RADIUS,
-        tip: TIP_RADIUS,
-    };
+    const G: RotorGeometry = FAU_ROTOR;
 
     fn motion(flow: &Flow) -> BodyMotion<'_> {
         BodyMotion {

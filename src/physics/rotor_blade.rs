@@ -9,6 +9,7 @@
 //! once, at construction, onto a uniform grid, so that its [`Polar`] lookup in the solver is a
 //! direct index.
 
+use super::bem::RotorGeometry;
 use super::polar::Polar;
 use serde::{Deserialize, Serialize};
 
@@ -18,6 +19,12 @@ pub const POLARS_CSV: &str = include_str!("../../data/fau_20m_rotor_polars.csv")
 /// Hub and tip radius of the FAU rotor [m] (REFERENCE.md §2).
 pub const HUB_RADIUS: f64 = 1.5;
 pub const TIP_RADIUS: f64 = 10.0;
+/// The FAU rotor's geometry for the element equations: three blades (REFERENCE.md §2).
+pub const FAU_ROTOR: RotorGeometry = RotorGeometry {
+    blades: 3,
+    hub: HUB_RADIUS,
+    tip: TIP_RADIUS,
+};
 /// Grid of the resampled element polars [deg]: fine enough that linear interpolation on it
 /// reproduces the stations' own linear interpolation to well under 0.1 % in the attached range.
 const GRID_STEP_DEG: f64 = 0.25;

@@ -401,7 +401,7 @@ fn cholesky_lower(a: &SMatrix<f64, NODES, NODES>) -> Option<SMatrix<f64, NODES, 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use rustfft::FftDirection;
+    use crate::physics::field_statistics::{coherence, spectral_slope, spectrum};
     use std::sync::OnceLock;
 
     const TI: f64 = 0.1;
@@ -421,15 +421,6 @@ mod tests {
     fn field() -> &'static TurbulenceField {
         static FIELD: OnceLock<TurbulenceField> = OnceLock::new();
         FIELD.get_or_init(|| TurbulenceField::generate(&spec(1)).unwrap())
-    }
-
-    /// Forward DFT of a stored series: bins k = 0 … N − 1 (the series is periodic, so the
-    /// record's lines are exactly the generated ones).
-    fn spectrum(x: &[f32]) -> Vec<Complex<f64>> {
-        let fft = FftPlannerScalar::<f64>::new().plan_fft(x.len(), FftDirection::Forward);
-        let mut buf: Vec<Complex<f64>> = x.iter().map(|&v| Complex::new(v as f64, 0.0)).collect();
-        fft.process(&mut buf);
-        buf
     }
 
     fn mean_std(x: impl Iterator<Item = f64> + Clone) -> (f64, f64) {
@@ -464,75 +455,14 @@ mod tests {
         println!("worst σ error {worst_sigma:.4}, worst TI error {worst_ti:.4}");
     }
 
-    /// Least-squares slope of log(band mean periodogram) against log f over 0.01–0.5 Hz in
-    /// bands of a tenth of a decade.
-    fn slope(x: &[f32]) -> f64 {
-        let spec = spectrum(x);
-        let mut pts = Vec::new();
-        let mut lo = 0.01f64;
-        while lo < 0.5 - 1e-9 {
-            let hi = (lo * 10f64.powf(0.1)).min(0.5);
-            let (mut p, mut lf, mut n) = (0.0, 0.0, 0.0);
-            for (k, z) in spec.iter().enumerate().take(LINES).skip(1) {
-                let f = k as f64 / PERIOD;
-                if f >= lo && f < hi {
-                    p += z.norm_sqr();
-                    lf += f.ln();
-                    n += 1.0;
-                }
-            }
-            pts.push((lf / n, (p / n).ln()));
-            lo = hi;
-        }
-        let n = pts.len() as f64;
-        let mx = pts.iter().map(|p| p.0).sum::<f64>() / n;
-        let my = pts.iter().map(|p| p.1).sum::<f64>() / n;
-        let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
-        let sxx: f64 = pts.iter().map(|p| (p.0 - mx) * (p.0 - mx)).sum();
-        sxy / sxx
-    }
-
     #[test]
     fn spectrum_slope() {
         let fld = field();
         for (iy, iz, c) in [(4, 2, 0), (7, 3, 0), (2, 1, 2)] {
-            let s = slope(fld.node_series(iy, iz, c));
+            let s = spectral_slope(fld.node_series(iy, iz, c));
             println!("slope at ({iy},{iz}) component {c}: {s:.4}");
             assert!((s + 5.0 / 3.0).abs() < 0.1, "slope {s}");
         }
-    }
-
-    /// Pooled band coherence of all node pairs (iy, iz)–(iy + dy, iz + dz), all components,
-    /// and the spectrum-weighted Veers value over the band.
-    fn coherence(fld: &TurbulenceField, dy: usize, dz: usize, lo: f64, hi: f64) -> (f64, f64) {
-        let (mut cross, mut pj, mut pk) = (0.0, 0.0, 0.0);
-        for iz in 0..NZ - dz {
-            for iy in 0..NY - dy {
-                for c in 0..3 {
-                    let a = spectrum(fld.node_series(iy, iz, c));
-                    let b = spectrum(fld.node_series(iy + dy, iz + dz, c));
-                    for k in 1..LINES {
-                        let f = k as f64 / PERIOD;
-                        if f >= lo && f < hi {
-                            cross += (a[k] * b[k].conj()).re;
-                            pj += a[k].norm_sqr();
-                            pk += b[k].norm_sqr();
-                        }
-                    }
-                }
-            }
-        }
-        let r = SPACING * ((dy * dy + dz * dz) as f64).sqrt();
-        let (mut num, mut den) = (0.0, 0.0);
-        for k in 1..LINES {
-            let f = k as f64 / PERIOD;
-            if f >= lo && f < hi {
-                let s = f.powf(-5.0 / 3.0);
-                num += s * (-COHERENCE_DECAY * r * f / U).exp();
-                den += s;
-            }
-        }
-        (cross / (pj * pk).sqrt(), num / den)
     }
 
     #[test]

@@ -1,0 +1,81 @@
+//! Statistics of a generated turbulence field's stored series, by which its tests and
+//! `examples/turbulence_stats.rs` check it against the spectrum and the Veers coherence it was
+//! built for.
+
+use super::turbulence::{TurbulenceField, COHERENCE_DECAY, NY, NZ, PERIOD, SAMPLES, SPACING};
+use rustfft::num_complex::Complex;
+use rustfft::{FftDirection, FftPlannerScalar};
+
+/// Lines k = 1 … LINES − 1 carry the field (below F_HI).
+const LINES: usize = SAMPLES / 2;
+
+/// Forward DFT of a stored series: bins k = 0 … N − 1 (the series is periodic, so the record's
+/// lines are exactly the generated ones).
+pub fn spectrum(x: &[f32]) -> Vec<Complex<f64>> {
+    let fft = FftPlannerScalar::<f64>::new().plan_fft(x.len(), FftDirection::Forward);
+    let mut buf: Vec<Complex<f64>> = x.iter().map(|&v| Complex::new(v as f64, 0.0)).collect();
+    fft.process(&mut buf);
+    buf
+}
+
+/// Least-squares slope of log(band-mean periodogram) against log f over 0.01–0.5 Hz, in bands
+/// of a tenth of a decade.
+pub fn spectral_slope(x: &[f32]) -> f64 {
+    let spec = spectrum(x);
+    let mut pts = Vec::new();
+    let mut lo = 0.01f64;
+    while lo < 0.5 - 1e-9 {
+        let hi = (lo * 10f64.powf(0.1)).min(0.5);
+        let (mut p, mut lf, mut n) = (0.0, 0.0, 0.0);
+        for (k, z) in spec.iter().enumerate().take(LINES).skip(1) {
+            let f = k as f64 / PERIOD;
+            if f >= lo && f < hi {
+                p += z.norm_sqr();
+                lf += f.ln();
+                n += 1.0;
+            }
+        }
+        pts.push((lf / n, (p / n).ln()));
+        lo = hi;
+    }
+    let n = pts.len() as f64;
+    let mx = pts.iter().map(|p| p.0).sum::<f64>() / n;
+    let my = pts.iter().map(|p| p.1).sum::<f64>() / n;
+    let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+    let sxx: f64 = pts.iter().map(|p| (p.0 - mx) * (p.0 - mx)).sum();
+    sxy / sxx
+}
+
+/// Pooled band coherence Re(ΣXjXk*)/√(Σ|Xj|²Σ|Xk|²) of all node pairs (iy, iz)–(iy + dy,
+/// iz + dz) and all components over lo ≤ f < hi, and the spectrum-weighted Veers value
+/// exp(−27 r f/U_ref) over the same band.
+pub fn coherence(fld: &TurbulenceField, dy: usize, dz: usize, lo: f64, hi: f64) -> (f64, f64) {
+    let band = |k: usize| {
+        let f = k as f64 / PERIOD;
+        f >= lo && f < hi
+    };
+    let (mut cross, mut pj, mut pk) = (0.0, 0.0, 0.0);
+    for iz in 0..NZ - dz {
+        for iy in 0..NY - dy {
+            for c in 0..3 {
+                let a = spectrum(fld.node_series(iy, iz, c));
+                let b = spectrum(fld.node_series(iy + dy, iz + dz, c));
+                for k in (1..LINES).filter(|&k| band(k)) {
+                    cross += (a[k] * b[k].conj()).re;
+                    pj += a[k].norm_sqr();
+                    pk += b[k].norm_sqr();
+                }
+            }
+        }
+    }
+    let r = SPACING * ((dy * dy + dz * dz) as f64).sqrt();
+    let u = fld.spec().mean_speed;
+    let (mut num, mut den) = (0.0, 0.0);
+    for k in (1..LINES).filter(|&k| band(k)) {
+        let f = k as f64 / PERIOD;
+        let s = f.powf(-5.0 / 3.0);
+        num += s * (-COHERENCE_DECAY * r * f / u).exp();
+        den += s;
+    }
+    (cross / (pj * pk).sqrt(), num / den)
+}
