@@ -4,7 +4,8 @@
 //!
 //! - the real-time factor of 300 simulated seconds against `cable_segments` 10/20/40/80 (at 15
 //!   blade elements) and against `blade_elements` 5/10/15/20/30/40 (at 20 segments), with the
-//!   cost of one 0.02 s solver step and the least-squares slope per segment and per element;
+//!   cost of one solver step (the default `solver_step`) and the least-squares slope per
+//!   segment and per element;
 //! - the turbulence field's generation time as a share of the default 20-minute run.
 //!
 //! Each case starts once (the static start is not timed) and its 300 s run is repeated on
@@ -77,9 +78,10 @@ fn curve(title: &str, x: &str, cases: &[(usize, usize)], pick: impl Fn(usize, us
     println!("\n{title}");
     println!(
         "{:>9} {:>9} {:>10} {:>12} {:>16} {:>14}",
-        x, "start", "simulated", "wall", "real-time factor", "per 0.02 s step"
+        x, "start", "simulated", "wall", "real-time factor", "per solver step"
     );
-    let steps = SPAN / 0.02;
+    let solver_step = Values::start().parameters().solver_step;
+    let steps = SPAN / solver_step;
     let mut points = Vec::new();
     // The cable's cost goes as segments × sub-steps (its explicit step shrinks with the
     // segment length), so its curve is also fitted against that product.
@@ -91,7 +93,7 @@ fn curve(title: &str, x: &str, cases: &[(usize, usize)], pick: impl Fn(usize, us
         let n = pick(segments, elements);
         points.push((n as f64, per_step));
         let extra = if x == "segments" {
-            let substeps = (0.02 / sim.cable().max_substep() * (1.0 - 1e-12)).ceil();
+            let substeps = (solver_step / sim.cable().max_substep() * (1.0 - 1e-12)).ceil();
             work.push((n as f64 * substeps, per_step));
             format!("   ({substeps} cable sub-steps per step)")
         } else {
@@ -157,7 +159,9 @@ fn main() {
         "full model (both rotors, dynamic wake, wing, hull, cable), TI 10 %, seed 1, 1.6 m/s, 50/50,"
     );
     println!(
-        "solver_step 0.02 s, {COMMUNICATION_STEP} s communication steps, {SPAN} s per case, best of {REPEATS}; start not timed"
+        "solver_step {} s, wake_interval {} s, {COMMUNICATION_STEP} s communication steps, {SPAN} s per case, best of {REPEATS}; start not timed",
+        Values::start().parameters().solver_step,
+        Values::start().parameters().wake_interval
     );
     if wants("cable") {
         curve(

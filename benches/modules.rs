@@ -1,15 +1,16 @@
-//! What one solver step (0.02 s) of the model spends in each module, through the crate's public
-//! API: `cargo bench --bench modules` (criterion, release profile). A step of `Simulation::advance`
-//! evaluates, per 0.02 s:
+//! What one solver step of the model (the default `solver_step`, 0.1 s) spends in each module,
+//! through the crate's public API: `cargo bench --bench modules` (criterion, release profile).
+//! A step of `Simulation::advance` evaluates:
 //!
-//! - both rotors' loads once (`Rotor::loads` ×2, held over the RK4 stages), and their dynamic
-//!   wake every `WAKE_INTERVAL` = 0.1 s (`Rotor::update_wake` ×2 per five steps);
+//! - both rotors' loads once (`Rotor::loads` ×2, extrapolated and held over the RK4 stages),
+//!   and their dynamic wake every `wake_interval` (default 0.2 s: `Rotor::update_wake` ×2 every
+//!   second step);
 //! - the body's other loads four times (`Simulation::loads`, one per RK4 stage: gravity,
 //!   buoyancy, hull drag, the wing, the cable's top force);
-//! - the cable once (`Cable::advance` over 0.02 s, sub-cycled);
+//! - the cable once (`Cable::advance` over the step, sub-cycled);
 //! - the flow wherever one of these samples it (`Flow::velocity`).
 //!
-//! `docs/performance.md` adds these up against the whole step (`model/advance_0.02s_*`).
+//! `docs/performance.md` adds these up against the whole step (`model/advance_one_step`).
 //! Wall-clock figures on a shared machine: compare ratios.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
@@ -30,9 +31,13 @@ use std::hint::black_box;
 use std::sync::Arc;
 use std::time::Duration;
 
-/// The solver step and the wake interval of the model (`model::WAKE_INTERVAL`).
-const STEP: f64 = 0.02;
-const WAKE_INTERVAL: f64 = 0.1;
+/// The model's default solver step and wake interval.
+fn step() -> f64 {
+    Values::start().parameters().solver_step
+}
+fn wake_interval() -> f64 {
+    Values::start().parameters().wake_interval
+}
 /// The body's reference point at the baseline depth, level, facing the current.
 const BODY: Vector3<f64> = Vector3::new(0.0, 0.0, 75.0);
 
@@ -84,22 +89,24 @@ fn rotor_benches(c: &mut Criterion) {
         // and the clock move on so that every call sees a new azimuth and a new flow.
         let mut r = rotor(&flow);
         let mut t = 0.0;
+        let step = step();
         g.bench_function(BenchmarkId::new("loads", name), |b| {
             b.iter(|| {
-                t += STEP;
+                t += step;
                 let l = r.loads(black_box(&motion(&flow, t)));
-                r.advance_spin(STEP, l.aero_torque);
+                r.advance_spin(step, l.aero_torque);
                 l.thrust
             })
         });
         // One wake update: the quasi-steady BEM solve of every element (warm-started) and the
-        // Øye filters, every 0.1 s.
+        // Øye filters, every `wake_interval`.
         let mut r = rotor(&flow);
         let mut t = 0.0;
+        let interval = wake_interval();
         g.bench_function(BenchmarkId::new("update_wake", name), |b| {
             b.iter(|| {
-                t += WAKE_INTERVAL;
-                r.update_wake(black_box(&motion(&flow, t)), WAKE_INTERVAL);
+                t += interval;
+                r.update_wake(black_box(&motion(&flow, t)), interval);
                 r.azimuth += 0.9;
             })
         });
@@ -140,17 +147,18 @@ fn cable_benches(c: &mut Criterion) {
         // One body step: the sub-cycled explicit integration with the top held.
         let (mut cable, top) = cable(segments, &flow);
         let mut t = 0.0;
-        g.bench_function(BenchmarkId::new("advance_0.02s", segments), |b| {
+        let step = step();
+        g.bench_function(BenchmarkId::new("advance_one_step", segments), |b| {
             b.iter(|| {
-                t += STEP;
-                cable.advance(STEP, &top, &top, black_box(&flow), t);
+                t += step;
+                cable.advance(step, &top, &top, black_box(&flow), t);
             })
         });
     }
     // The force on the body, once per RK4 stage.
     let (cable, top) = cable(20, &flow);
     g.bench_function(BenchmarkId::new("top_force", 20), |b| {
-        b.iter(|| cable.top_force(black_box(&top), &Vector3::zeros(), &flow, 0.0))
+        b.iter(|| cable.top_force(black_box(&top), &Vector3::zeros(), 0.0, &flow, 0.0))
     });
     g.finish();
 }
@@ -210,8 +218,9 @@ fn model_benches(c: &mut Criterion) {
         });
         // The whole step, run on from the static start (the turbulent field repeats after an
         // hour, so the state stays representative however many steps criterion takes).
-        g.bench_function(BenchmarkId::new("advance_0.02s", name), |b| {
-            b.iter(|| sim.advance(STEP).unwrap())
+        let step = step();
+        g.bench_function(BenchmarkId::new("advance_one_step", name), |b| {
+            b.iter(|| sim.advance(step).unwrap())
         });
     }
     g.finish();

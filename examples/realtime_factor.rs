@@ -29,7 +29,11 @@ fn main() {
     println!(
         "whole model (two rotors of 15 elements per blade with dynamic wake, wing, hull, cable),"
     );
-    println!("1.6 m/s, 50/50, solver_step 0.02 s, 1 s communication steps");
+    let defaults = Values::start().parameters();
+    println!(
+        "1.6 m/s, 50/50, solver_step {} s, wake_interval {} s, 1 s communication steps",
+        defaults.solver_step, defaults.wake_interval
+    );
     println!(
         "{:>9} {:>6} {:>14} {:>16} {:>16}",
         "segments", "TI", "start", "simulated", "real-time factor"

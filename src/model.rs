@@ -32,6 +32,8 @@ pub struct Parameters {
     pub initial_depth: f64,
     /// Longest internal integration step [s].
     pub solver_step: f64,
+    /// Interval of the quasi-steady solutions that drive the dynamic wake [s].
+    pub wake_interval: f64,
     /// Number of cable segments.
     pub cable_segments: usize,
     /// Unstretched cable length [m].
@@ -82,12 +84,6 @@ pub const HUBS: [Vector3<f64>; 2] = [
 /// (0°). The nacelles' hull strips stay on the tank axis, where Table 1's inertia puts them;
 /// the shafts sit 1.28 m low inside the 6 m generator rings. See docs/validation.md.
 pub const HUB_DEPTH: f64 = 0.57;
-/// Interval of the quasi-steady BEM solutions that drive the dynamic wake [s]: under a sixth
-/// of the shortest Øye τ2 at 2.2 m/s (0.13·1.1·R/V ≈ 0.65 s), where the filters' update
-/// converges to within 1 % of a step (`dynamic_wake` tests); the loads are still evaluated
-/// every step from the induction state. The quasi-steady solutions are the model's dearest
-/// part, so this interval is a cost choice.
-pub const WAKE_INTERVAL: f64 = 0.1;
 
 /// Held constant over each communication step.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -227,6 +223,41 @@ pub struct Simulation {
     /// Actual fore and aft fill fractions.
     fills: [f64; 2],
     mass: MassProperties,
+    /// The rotors' loads at the start of the previous solver step, for the next step's
+    /// extrapolation; none after a start, a flow-speed jump or a change of options.
+    previous_rotor_loads: Option<HeldRotorLoads>,
+    /// Both rotors' loads at the present state, as the last step left them: the next step
+    /// starts from them and the outputs read them. A function of the state, so not stored;
+    /// none after anything changes what they depend on.
+    #[serde(skip)]
+    rotor_loads_now: Option<[RotorLoads; 2]>,
+}
+
+/// What a solver step holds of the rotors: their summed wrench on the body and each one's
+/// hydrodynamic torque, with the step's length.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+struct HeldRotorLoads {
+    wrench: Wrench,
+    aero_torque: [f64; 2],
+    dt: f64,
+}
+
+impl HeldRotorLoads {
+    /// The loads extrapolated from `self`, at a step's start, to the middle of that step of
+    /// length `dt`, through the previous step's start: second order in the step, where
+    /// holding the start's loads over the step is first order (`tests/step_accuracy.rs`).
+    fn at_middle(&self, previous: &Option<HeldRotorLoads>, dt: f64) -> HeldRotorLoads {
+        let Some(p) = previous else {
+            return *self;
+        };
+        let f = 0.5 * dt / p.dt;
+        HeldRotorLoads {
+            wrench: self.wrench.extrapolated(&p.wrench, f),
+            aero_torque: [0, 1]
+                .map(|k| self.aero_torque[k] + f * (self.aero_torque[k] - p.aero_torque[k])),
+            dt,
+        }
+    }
 }
 
 fn blade(elements: usize) -> Result<Arc<[BladeElement]>, String> {
@@ -310,6 +341,8 @@ impl Simulation {
             controller,
             fills,
             mass,
+            previous_rotor_loads: None,
+            rotor_loads_now: None,
         };
         let warning = if sim.parameters.start_at_equilibrium {
             crate::equilibrium::settle(&mut sim, true).err().map(|why| {
@@ -387,6 +420,7 @@ impl Simulation {
 
     pub fn set_body(&mut self, body: &BodyState) {
         self.state = body.to_vector();
+        self.rotor_loads_now = None;
     }
 
     pub fn parameters(&self) -> &Parameters {
@@ -413,6 +447,8 @@ impl Simulation {
     }
 
     pub fn set_options(&mut self, options: Options) {
+        self.previous_rotor_loads = None;
+        self.rotor_loads_now = None;
         if !options.rotors {
             for r in &mut self.rotors {
                 r.speed = 0.0;
@@ -423,6 +459,11 @@ impl Simulation {
 
     /// New inputs, in force from now on. The caller has checked their ranges.
     pub fn set_inputs(&mut self, inputs: Inputs) {
+        // The rotors' loads jump with the current: no trend to extrapolate across.
+        if inputs.flow_speed != self.inputs.flow_speed {
+            self.previous_rotor_loads = None;
+            self.rotor_loads_now = None;
+        }
         self.flow.speed = inputs.flow_speed;
         self.inputs = inputs;
         if self.parameters.pump_rate <= 0.0 {
@@ -449,10 +490,12 @@ impl Simulation {
     }
 
     /// Integrates over `h` in equal sub-steps no longer than `solver_step`, ending exactly at
-    /// t + h. Each sub-step advances the body by RK4 with the cable's free nodes held, then the
-    /// cable (sub-cycled) with its top moving along the attachment point: a first-order
-    /// partitioned coupling, as an OpenFAST glue code couples MoorDyn. A non-finite state is an
-    /// error after which the simulation cannot go on.
+    /// t + h. Each sub-step advances the body by RK4 with the cable's free nodes carried along
+    /// their velocities, then the cable (sub-cycled) with its top moving along the attachment
+    /// point: a partitioned coupling, as an OpenFAST glue code couples MoorDyn. At the step's
+    /// end the dynamic wake takes its quasi-steady update when `wake_interval` has passed, and
+    /// the rotors' loads are evaluated for the next step and the outputs. A non-finite state is
+    /// an error after which the simulation cannot go on.
     pub fn advance(&mut self, h: f64) -> Result<(), String> {
         let n = (h / self.parameters.solver_step * (1.0 - 1e-12))
             .ceil()
@@ -461,28 +504,36 @@ impl Simulation {
         for i in 0..n as usize {
             let t = self.time + i as f64 * dt;
             self.pump(dt);
+            // The last sub-step ends at exactly t + h, where the next call starts.
+            let end = if i + 1 == n as usize {
+                self.time + h
+            } else {
+                self.time + (i + 1) as f64 * dt
+            };
             let start = BodyState::from_vector(&self.state);
             let top_start = Self::attachment(&start).0;
-            self.wake_clock += dt;
-            if self.wake_clock >= WAKE_INTERVAL * (1.0 - 1e-9) && self.options.rotors {
-                let motion = motion(&self.flow, t, &start);
-                for r in &mut self.rotors {
-                    r.update_wake(&motion, self.wake_clock);
-                }
-                self.wake_clock = 0.0;
-            }
-            // The rotors' loads are held over the step (like the cable's nodes): they change
-            // with the induction state and the spin, both integrated below, and their
-            // iteration-free evaluation is still the dearest force model.
-            let held = self.rotor_loads(t, &start);
-            let mut rotor_wrench = held[0].wrench;
-            rotor_wrench += held[1].wrench;
+            // The rotors' loads are held over the step at their value extrapolated to its
+            // middle: they change with the induction state and the spin, both integrated
+            // below, and their iteration-free evaluation is still the dearest force model.
+            let now = match self.rotor_loads_now.take() {
+                Some(l) => l,
+                None => self.rotor_loads(t, &start),
+            };
+            let mut wrench = now[0].wrench;
+            wrench += now[1].wrench;
+            let now = HeldRotorLoads {
+                wrench,
+                aero_torque: [now[0].aero_torque, now[1].aero_torque],
+                dt,
+            };
+            let held = now.at_middle(&self.previous_rotor_loads, dt);
+            self.previous_rotor_loads = Some(now);
             let spins = [self.rotors[0].spin(), self.rotors[1].spin()];
             let mut x = rk4(
-                |t, x| {
+                |stage, x| {
                     let s = BodyState::from_vector(x);
-                    let mut w = self.loads(t, &s);
-                    w += rotor_wrench;
+                    let mut w = self.body_loads(stage, &s, stage - t);
+                    w += held.wrench;
                     w.moment += gyroscopic_moment(&s.rate, &spins);
                     rigid_body::derivative(&s, &self.mass, &w)
                 },
@@ -493,14 +544,26 @@ impl Simulation {
             normalise_quaternion(&mut x);
             self.state = x;
             if self.options.rotors {
-                for (r, l) in self.rotors.iter_mut().zip(&held) {
-                    r.advance_spin(dt, l.aero_torque);
+                for (r, q) in self.rotors.iter_mut().zip(held.aero_torque) {
+                    r.advance_spin(dt, q);
                 }
             }
             if self.options.mooring {
                 let top_end = Self::attachment(&BodyState::from_vector(&x)).0;
                 self.cable.advance(dt, &top_start, &top_end, &self.flow, t);
             }
+            let body = BodyState::from_vector(&self.state);
+            self.wake_clock += dt;
+            if self.wake_clock >= self.parameters.wake_interval * (1.0 - 1e-9)
+                && self.options.rotors
+            {
+                let motion = motion(&self.flow, end, &body);
+                for r in &mut self.rotors {
+                    r.update_wake(&motion, self.wake_clock);
+                }
+                self.wake_clock = 0.0;
+            }
+            self.rotor_loads_now = Some(self.rotor_loads(end, &body));
         }
         let finite = self.state.iter().all(|v| v.is_finite())
             && self
@@ -573,6 +636,8 @@ impl Simulation {
     /// Sets each rotor at body state `s` to the spin where its hydrodynamic torque meets the
     /// generator's, with the wake settled: a rotor that has run long in this state.
     pub fn balance_rotors(&mut self, s: &BodyState) {
+        self.previous_rotor_loads = None;
+        self.rotor_loads_now = None;
         let motion = motion(&self.flow, self.time, s);
         for r in &mut self.rotors {
             r.balance(&motion);
@@ -593,6 +658,11 @@ impl Simulation {
 
     /// Loads on the body without the rotors, body frame, about the origin.
     pub fn loads(&self, t: f64, s: &BodyState) -> Wrench {
+        self.body_loads(t, s, 0.0)
+    }
+
+    /// [`Simulation::loads`] `cable_ahead` seconds after the cable's free nodes were advanced.
+    fn body_loads(&self, t: f64, s: &BodyState, cable_ahead: f64) -> Wrench {
         let rot = frames::body_to_earth(&s.attitude);
         let gravity_earth = Vector3::new(0.0, 0.0, self.mass.mass * GRAVITY);
         let mut total = Wrench::at(&self.mass.cg, rot.inverse_transform_vector(&gravity_earth));
@@ -606,7 +676,9 @@ impl Simulation {
         }
         if self.options.mooring {
             let (top, top_vel) = Self::attachment(s);
-            let cable = self.cable.top_force(&top, &top_vel, &self.flow, t);
+            let cable = self
+                .cable
+                .top_force(&top, &top_vel, cable_ahead, &self.flow, t);
             total += Wrench::at(&CABLE_ATTACHMENT, rot.inverse_transform_vector(&cable));
         }
         total
@@ -664,7 +736,7 @@ impl Simulation {
             fill_aft_actual: self.fills[1],
             cable_tension_top: self
                 .cable
-                .top_force(&top, &top_vel, &self.flow, self.time)
+                .top_force(&top, &top_vel, 0.0, &self.flow, self.time)
                 .norm(),
             cable_tension_anchor: self.cable.anchor_tension(),
             cable_angle_top: self.cable.top_angle(),
@@ -679,7 +751,9 @@ impl Simulation {
                 WingLoads::default()
             },
             rotors: {
-                let l = self.rotor_loads(self.time, &s);
+                let l = self
+                    .rotor_loads_now
+                    .unwrap_or_else(|| self.rotor_loads(self.time, &s));
                 [0, 1].map(|k| RotorOutputs::new(&l[k], self.rotors[k].speed))
             },
             control_command: if self.parameters.depth_control {
@@ -707,6 +781,7 @@ fn validate(p: &Parameters) -> Result<(), String> {
         p.current_shear,
         p.shear_reference_depth,
         p.solver_step,
+        p.wake_interval,
         p.initial_depth,
         p.cable_length,
         p.seabed_depth,
@@ -718,6 +793,12 @@ fn validate(p: &Parameters) -> Result<(), String> {
         return Err(format!(
             "solver_step must be positive, got {}",
             p.solver_step
+        ));
+    }
+    if p.wake_interval <= 0.0 {
+        return Err(format!(
+            "wake_interval must be positive, got {}",
+            p.wake_interval
         ));
     }
     if !(p.pump_rate.is_finite() && p.pump_rate >= 0.0) {

@@ -51,7 +51,7 @@ fn static_shape_matches_the_elastic_catenary_with_seabed_contact() {
     };
     let exact = catenary::solve(500.0, SEABED - 77.0, &line).unwrap();
     assert!(exact.seabed_length > 50.0, "the case must touch down");
-    let f = cable.top_force(&top, &Vector3::zeros(), &still(), 0.0);
+    let f = cable.top_force(&top, &Vector3::zeros(), 0.0, &still(), 0.0);
     let tension = f.norm();
     let exact_tension = exact.hf.hypot(exact.vf);
     let td = touchdown(&cable, -f.x);
@@ -71,7 +71,7 @@ fn top_tension_converges_with_segments() {
         .iter()
         .map(|&n| {
             settled(n, top, &flow)
-                .top_force(&top, &Vector3::zeros(), &flow, 0.0)
+                .top_force(&top, &Vector3::zeros(), 0.0, &flow, 0.0)
                 .norm()
         })
         .collect();

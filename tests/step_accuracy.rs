@@ -1,13 +1,11 @@
-//! The default solver step against a step four times smaller: depth, pitch and power agree
-//! within 1 % over the baseline with a ballast step and over a turbulent run.
+//! The default solver step and wake interval against ones four times smaller: depth, pitch
+//! and power agree within 1 % over the baseline with a ballast step and over a turbulent run.
 
 use dual_rotor_oct::fmi::values::Values;
-use dual_rotor_oct::model::{Inputs, Simulation};
+use dual_rotor_oct::model::{Inputs, Parameters, Simulation};
 
-/// Depth, pitch and total power every second of a 300 s run at `step`.
-fn run(step: f64, turbulence: f64, fill_step: bool) -> Vec<[f64; 3]> {
-    let mut p = Values::start().parameters();
-    p.solver_step = step;
+/// Depth, pitch and total power every second of a 300 s run with parameters `p`.
+fn run(mut p: Parameters, turbulence: f64, fill_step: bool) -> Vec<[f64; 3]> {
     p.turbulence_intensity = turbulence;
     let inputs = Values::start().inputs();
     let (mut sim, _) = Simulation::new(p, inputs.clone(), 0.0).unwrap();
@@ -27,9 +25,11 @@ fn run(step: f64, turbulence: f64, fill_step: bool) -> Vec<[f64; 3]> {
         .collect()
 }
 
-fn compare(turbulence: f64, fill_step: bool) {
-    let coarse = run(0.02, turbulence, fill_step);
-    let fine = run(0.005, turbulence, fill_step);
+/// The default parameters against `finer`, over a run with `turbulence` and maybe a ballast
+/// step.
+fn compare(finer: Parameters, turbulence: f64, fill_step: bool) {
+    let coarse = run(Values::start().parameters(), turbulence, fill_step);
+    let fine = run(finer, turbulence, fill_step);
     let range = |k: usize| {
         let v = fine.iter().map(|r| r[k]);
         v.clone().fold(f64::MIN, f64::max) - v.fold(f64::MAX, f64::min)
@@ -61,12 +61,29 @@ fn compare(turbulence: f64, fill_step: bool) {
     assert!(power < 0.01 * mean_power, "power {power} W");
 }
 
+fn quarter_step() -> Parameters {
+    let mut p = Values::start().parameters();
+    p.solver_step /= 4.0;
+    p
+}
+
+fn quarter_wake_interval() -> Parameters {
+    let mut p = Values::start().parameters();
+    p.wake_interval /= 4.0;
+    p
+}
+
 #[test]
 fn default_step_agrees_with_a_four_times_smaller_one_after_a_ballast_step() {
-    compare(0.0, true);
+    compare(quarter_step(), 0.0, true);
 }
 
 #[test]
 fn default_step_agrees_with_a_four_times_smaller_one_in_turbulence() {
-    compare(0.1, false);
+    compare(quarter_step(), 0.1, false);
+}
+
+#[test]
+fn default_wake_interval_agrees_with_a_four_times_smaller_one_in_turbulence() {
+    compare(quarter_wake_interval(), 0.1, false);
 }

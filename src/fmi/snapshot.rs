@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
 const MAGIC: &[u8; 8] = b"DROCTFMU";
-const FORMAT_VERSION: u32 = 2;
+const FORMAT_VERSION: u32 = 3;
 const DIGEST: usize = 32;
 /// No honest payload comes near this; a larger length field is corrupt.
 const MAX_PAYLOAD: u64 = 1 << 30;

@@ -39,6 +39,7 @@ impl Values {
         Parameters {
             initial_depth: self.get(INITIAL_DEPTH),
             solver_step: self.get(SOLVER_STEP),
+            wake_interval: self.get(WAKE_INTERVAL),
             cable_segments: self.get(CABLE_SEGMENTS) as usize,
             cable_length: self.get(CABLE_LENGTH),
             seabed_depth: self.get(SEABED_DEPTH),
@@ -117,6 +118,7 @@ const FILL_FORE: usize = slot(vr::FILL_FORE);
 const FILL_AFT: usize = slot(vr::FILL_AFT);
 const INITIAL_DEPTH: usize = slot(vr::INITIAL_DEPTH);
 const SOLVER_STEP: usize = slot(vr::SOLVER_STEP);
+const WAKE_INTERVAL: usize = slot(vr::WAKE_INTERVAL);
 const CABLE_SEGMENTS: usize = slot(vr::CABLE_SEGMENTS);
 const CABLE_LENGTH: usize = slot(vr::CABLE_LENGTH);
 const SEABED_DEPTH: usize = slot(vr::SEABED_DEPTH);

@@ -224,19 +224,23 @@ impl Cable {
     }
 
     /// Force the cable exerts on the body at the attachment point (earth frame) when the top is
-    /// at `top` moving at `top_vel`, with the free nodes as they are: the top segment's tension
-    /// plus the weight and drag of the top node's half segment, whose small inertia is the
-    /// body's.
+    /// at `top` moving at `top_vel`, `ahead` seconds after the free nodes were last advanced:
+    /// the top segment's tension plus the weight and drag of the top node's half segment, whose
+    /// small inertia is the body's. The node below the top is carried along its velocity over
+    /// `ahead`; held still instead, it would make the body's coupling to the cable first order
+    /// in the body step (`tests/step_accuracy.rs`).
     pub fn top_force(
         &self,
         top: &Vector3<f64>,
         top_vel: &Vector3<f64>,
+        ahead: f64,
         flow: &Flow,
         t: f64,
     ) -> Vector3<f64> {
         let n = self.segments();
-        let (below, vbelow) = (&self.pos[n - 1], &self.vel[n - 1]);
-        let (tension, q) = self.segment_tension(below, top, vbelow, top_vel);
+        let vbelow = &self.vel[n - 1];
+        let below = self.pos[n - 1] + vbelow * ahead;
+        let (tension, q) = self.segment_tension(&below, top, vbelow, top_vel);
         // The top node's tangent is the top segment's direction.
         -q * tension + self.node_loads(top, top_vel, &q, 0.5, &flow.velocity(top, t))
     }

@@ -70,7 +70,7 @@ pub struct Rotor {
 }
 
 /// What a rotor does at one instant.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct RotorLoads {
     /// Force and moment on the body: thrust, the blades' in-plane forces and the generator's
     /// reaction (the seed's replacement of the aerodynamic by the electromechanical torque).

@@ -1,9 +1,10 @@
 //! A force and a moment, resolved in the body frame, the moment about the body origin.
 
 use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
 use std::ops::AddAssign;
 
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Wrench {
     pub force: Vector3<f64>,
     pub moment: Vector3<f64>,
@@ -15,6 +16,14 @@ impl Wrench {
         Wrench {
             force,
             moment: point.cross(&force),
+        }
+    }
+
+    /// The linear extrapolation `self + f·(self − earlier)`.
+    pub fn extrapolated(&self, earlier: &Wrench, f: f64) -> Wrench {
+        Wrench {
+            force: self.force + (self.force - earlier.force) * f,
+            moment: self.moment + (self.moment - earlier.moment) * f,
         }
     }
 }
