@@ -189,10 +189,10 @@ pub fn solve_element(
 }
 
 /// [`solve_element`] warm-started from a previous solution's inflow angle `guess`: secant
-/// steps from it, kept inside the guess's own interval, usually reach the root in three or
-/// four residuals when the inflow has changed little. The root is accepted only once the steps
-/// have settled within 1e-9 rad with the residual below 1e-9; otherwise it is the full
-/// bracketed search.
+/// steps from it, kept inside the guess's own interval, where the residual has a single root
+/// (Ning 2014). The first iterate whose residual is below 1e-9 is the root (within about 1e-9
+/// rad); when the inflow has changed little that takes three or four residuals. If eight steps
+/// do not get there, the full bracketed search.
 pub fn solve_element_near(
     e: &BladeElement,
     g: &RotorGeometry,
@@ -201,6 +201,7 @@ pub fn solve_element_near(
     pitch: f64,
     guess: f64,
 ) -> ElementState {
+    const TOLERANCE: f64 = 1e-10;
     let eps = 1e-6;
     let (lo, hi) = if guess > FRAC_PI_2 {
         (FRAC_PI_2, PI - eps)
@@ -209,28 +210,27 @@ pub fn solve_element_near(
     } else {
         (-FRAC_PI_4, -eps)
     };
-    let r = |phi: f64| evaluate(e, g, vx, vy, pitch, phi).0;
+    let r = |phi: f64| evaluate(e, g, vx, vy, pitch, phi);
     let (mut x0, mut x1) = (guess.clamp(lo, hi), (guess + 1e-3).clamp(lo, hi));
     if x0 == x1 {
         x1 = x0 - 1e-3;
     }
-    let (mut f0, mut f1) = (r(x0), r(x1));
+    let (mut f0, s0) = r(x0);
+    if f0.abs() < TOLERANCE {
+        return s0;
+    }
+    let (mut f1, mut s1) = r(x1);
     for _ in 0..8 {
+        if f1.abs() < TOLERANCE {
+            return s1;
+        }
         if f1 == f0 {
             break;
         }
         let x2 = (x1 - f1 * (x1 - x0) / (f1 - f0)).clamp(lo, hi);
         (x0, f0) = (x1, f1);
         x1 = x2;
-        f1 = r(x1);
-        if (x1 - x0).abs() < 1e-9 {
-            // Converged onto a root of this interval's residual (unique there, Ning 2014), or,
-            // if the residual is not small, onto nothing: then the full search.
-            if f1.abs() < 1e-9 {
-                return evaluate(e, g, vx, vy, pitch, x1).1;
-            }
-            break;
-        }
+        (f1, s1) = r(x1);
     }
     solve_element(e, g, vx, vy, pitch)
 }

@@ -127,11 +127,14 @@ impl Cable {
         let displaced = WATER_DENSITY * props.area() * l0;
         let mass_tangential = mass + props.ca_tangential * displaced;
         // Highest axial mode of a spring chain, ω = 2√(k/m), and its damping ratio. Symplectic
-        // Euler stays stable for ω·dt < 2(√(1+ζ²) − ζ); half of that leaves room for the
-        // transverse, drag and seabed terms.
+        // Euler stays stable for ω·dt < 2(√(1+ζ²) − ζ); 0.8 of that leaves room for the
+        // slower transverse, drag and seabed terms (the seabed spring's √(k/m) is 85 rad/s at
+        // N = 20, the drag's rate about 6 1/s, against ω = 190 rad/s). Against half the limit,
+        // 300 s in TI 10 % moves the depth by 23 µm and the top tension by 15 N (of 778 kN);
+        // N = 4…200 run stably.
         let omega = 2.0 * (ea / l0 / mass_tangential).sqrt();
         let zeta = (ba / l0) * 2.0 / (2.0 * (ea / l0 * mass_tangential).sqrt());
-        let max_substep = 0.5 * 2.0 * ((1.0 + zeta * zeta).sqrt() - zeta) / omega;
+        let max_substep = 0.8 * 2.0 * ((1.0 + zeta * zeta).sqrt() - zeta) / omega;
         Cable {
             l0,
             ba,

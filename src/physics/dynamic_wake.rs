@@ -73,12 +73,23 @@ impl WakeElement {
     }
 }
 
-/// Glauert's skewed-wake factor on the axial induction of an element at radius fraction
-/// `r_over_tip` whose radial direction makes the angle `downwind` (cosine `cos_downwind`) with
-/// the downwind side of the disc, for misalignment `gamma` [rad] and mean induction `a_mean`.
-pub fn skew_factor(r_over_tip: f64, cos_downwind: f64, gamma: f64, a_mean: f64) -> f64 {
-    let chi = ((1.0 + 0.6 * a_mean.clamp(0.0, 0.5)) * gamma).min(0.5 * PI * 0.95);
-    1.0 + 15.0 * PI / 32.0 * r_over_tip * (0.5 * chi).tan() * cos_downwind
+/// Glauert's skewed wake for misalignment `gamma` [rad] and mean induction `a_mean`: the
+/// disc's part of the factor on the axial induction, formed once per disc.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Skew(f64);
+
+impl Skew {
+    pub fn new(gamma: f64, a_mean: f64) -> Self {
+        let chi = ((1.0 + 0.6 * a_mean.clamp(0.0, 0.5)) * gamma).min(0.5 * PI * 0.95);
+        Skew(15.0 * PI / 32.0 * (0.5 * chi).tan())
+    }
+
+    /// The factor at an element at radius fraction `r_over_tip` whose radial direction has
+    /// the cosine `cos_downwind` with the downwind side of the disc.
+    #[inline]
+    pub fn factor(&self, r_over_tip: f64, cos_downwind: f64) -> f64 {
+        1.0 + self.0 * r_over_tip * cos_downwind
+    }
 }
 
 #[cfg(test)]
@@ -145,9 +156,9 @@ mod tests {
 
     #[test]
     fn skew_raises_the_induction_downwind_only_when_misaligned() {
-        assert_eq!(skew_factor(0.8, 1.0, 0.0, 0.3), 1.0);
-        let down = skew_factor(0.8, 1.0, 0.2, 0.3);
-        let up = skew_factor(0.8, -1.0, 0.2, 0.3);
+        assert_eq!(Skew::new(0.0, 0.3).factor(0.8, 1.0), 1.0);
+        let down = Skew::new(0.2, 0.3).factor(0.8, 1.0);
+        let up = Skew::new(0.2, 0.3).factor(0.8, -1.0);
         assert!(down > 1.0 && up < 1.0);
         assert!((down - 1.0 + (up - 1.0)).abs() < 1e-12);
         // χ = 1.18·0.2; factor − 1 = 15π/32 · 0.8 · tan(χ/2).

@@ -323,7 +323,7 @@ impl Rotor {
         let hub = self.geometry.hub;
         let mut out = RotorLoads::default();
         let mut weights = 0.0;
-        let gamma = self.misalignment(motion);
+        let skew = dynamic_wake::Skew::new(self.misalignment(motion), self.a_mean);
         let tip = self.geometry.tip;
         self.each_element(motion, |k, j, e, f| {
             if !f.wet {
@@ -337,13 +337,16 @@ impl Rotor {
             }
             let w = self.wake[j].induced;
             // Glauert's skew acts on the disc, so it follows the blade's present azimuth.
-            let skew =
-                dynamic_wake::skew_factor(e.radius / tip, f.cos_downwind, gamma, self.a_mean);
-            let (vx, vy) = (f.vx + w.x * skew, f.vy + w.y);
+            let (vx, vy) = (
+                f.vx + w.x * skew.factor(e.radius / tip, f.cos_downwind),
+                f.vy + w.y,
+            );
             let phi = vx.atan2(vy);
             let (cl, cd) = e.coefficients(phi - e.twist);
-            let (sp, cp) = phi.sin_cos();
-            let q = 0.5 * WATER_DENSITY * (vx * vx + vy * vy) * e.chord * e.width;
+            let w2 = vx * vx + vy * vy;
+            let speed = w2.sqrt();
+            let (sp, cp) = (vx / speed, vy / speed);
+            let q = 0.5 * WATER_DENSITY * w2 * e.chord * e.width;
             let (normal, tangential) = (q * (cl * cp + cd * sp), q * (cl * sp - cd * cp));
             out.wrench += Wrench::at(&f.at, downstream * normal + f.moving * tangential);
             out.thrust += normal;
