@@ -188,11 +188,13 @@ pub fn solve_element(
     evaluate(e, g, vx, vy, pitch, vx.atan2(vy)).1
 }
 
-/// [`solve_element`] warm-started from a previous solution's inflow angle `guess`: secant
-/// steps from it, kept inside the guess's own interval, where the residual has a single root
-/// (Ning 2014). The first iterate whose residual is below 1e-9 is the root (within about 1e-9
-/// rad); when the inflow has changed little that takes three or four residuals. If eight steps
-/// do not get there, the full bracketed search.
+/// [`solve_element`] warm-started from a previous solution's inflow angle `guess` and the
+/// residual's slope there, `slope` (0 if unknown): secant steps from it, the first one along
+/// that slope, kept inside the guess's own interval, where the residual has a single root
+/// (Ning 2014). The first iterate whose residual is below 1e-10 is the root (within about
+/// 1e-10 rad); when the inflow has changed little that takes two or three residuals. If eight
+/// steps do not get there, the full bracketed search. Returns the solution and the last
+/// secant slope, the next solve's `slope`.
 pub fn solve_element_near(
     e: &BladeElement,
     g: &RotorGeometry,
@@ -200,7 +202,8 @@ pub fn solve_element_near(
     vy: f64,
     pitch: f64,
     guess: f64,
-) -> ElementState {
+    slope: f64,
+) -> (ElementState, f64) {
     const TOLERANCE: f64 = 1e-10;
     let eps = 1e-6;
     let (lo, hi) = if guess > FRAC_PI_2 {
@@ -211,28 +214,36 @@ pub fn solve_element_near(
         (-FRAC_PI_4, -eps)
     };
     let r = |phi: f64| evaluate(e, g, vx, vy, pitch, phi);
-    let (mut x0, mut x1) = (guess.clamp(lo, hi), (guess + 1e-3).clamp(lo, hi));
-    if x0 == x1 {
-        x1 = x0 - 1e-3;
-    }
+    let x0 = guess.clamp(lo, hi);
     let (mut f0, s0) = r(x0);
     if f0.abs() < TOLERANCE {
-        return s0;
+        return (s0, slope);
+    }
+    // The first step along the last solve's slope, if it is a usable one; else a probe.
+    let step = if slope.is_finite() && slope != 0.0 {
+        (-f0 / slope).clamp(-0.1, 0.1)
+    } else {
+        1e-3
+    };
+    let (mut x0, mut x1) = (x0, (x0 + step).clamp(lo, hi));
+    if x0 == x1 {
+        x1 = x0 - step.abs().max(1e-3);
     }
     let (mut f1, mut s1) = r(x1);
     for _ in 0..8 {
-        if f1.abs() < TOLERANCE {
-            return s1;
-        }
         if f1 == f0 {
             break;
         }
-        let x2 = (x1 - f1 * (x1 - x0) / (f1 - f0)).clamp(lo, hi);
+        let secant = (f1 - f0) / (x1 - x0);
+        if f1.abs() < TOLERANCE {
+            return (s1, secant);
+        }
+        let x2 = (x1 - f1 / secant).clamp(lo, hi);
         (x0, f0) = (x1, f1);
         x1 = x2;
         (f1, s1) = r(x1);
     }
-    solve_element(e, g, vx, vy, pitch)
+    (solve_element(e, g, vx, vy, pitch), 0.0)
 }
 
 /// Integrated steady loads of a rotor.
@@ -310,9 +321,14 @@ mod tests {
         for e in &blade {
             let cold = solve_element(e, &G, 1.6, omega * e.radius, 0.0);
             for (v, guess) in [(1.62, cold.phi), (1.6, cold.phi + 0.3), (2.2, 0.01)] {
-                let warm = solve_element_near(e, &G, v, omega * e.radius, 0.0, guess);
+                let (warm, slope) = solve_element_near(e, &G, v, omega * e.radius, 0.0, guess, 0.0);
                 let reference = solve_element(e, &G, v, omega * e.radius, 0.0);
                 assert!((warm.phi - reference.phi).abs() < 1e-9, "r = {}", e.radius);
+                // Warm again, from that root and its slope, after the inflow moved on.
+                let (again, _) =
+                    solve_element_near(e, &G, v + 0.03, omega * e.radius, 0.0, warm.phi, slope);
+                let reference = solve_element(e, &G, v + 0.03, omega * e.radius, 0.0);
+                assert!((again.phi - reference.phi).abs() < 1e-9, "r = {}", e.radius);
             }
         }
     }

@@ -60,8 +60,10 @@ pub struct Rotor {
     pub generator_torque: f64,
     /// Induced velocity of every element, blade-major.
     wake: Vec<WakeElement>,
-    /// Each element's last inflow angle, the next solve's warm start [rad].
+    /// Each element's last inflow angle and its BEM residual's slope there, the next solve's
+    /// warm start [rad, 1/rad].
     phi: Vec<f64>,
+    slope: Vec<f64>,
     /// The disc's mean axial induction at the last wake update.
     a_mean: f64,
     /// Room for the quasi-steady targets, so that an update allocates nothing.
@@ -132,6 +134,7 @@ impl Rotor {
             generator_torque: 0.0,
             wake: vec![WakeElement::default(); n],
             phi: vec![0.3; n],
+            slope: vec![0.0; n],
             a_mean: 0.0,
             scratch: vec![Vector2::zeros(); n],
         }
@@ -140,7 +143,11 @@ impl Rotor {
     /// Puts back the constant blade data after the state was read from storage.
     pub fn attach_blade(&mut self, blade: Arc<[BladeElement]>) -> Result<(), String> {
         let n = self.geometry.blades * blade.len();
-        if self.wake.len() != n || self.phi.len() != n || self.geometry.blades == 0 {
+        if self.wake.len() != n
+            || self.phi.len() != n
+            || self.slope.len() != n
+            || self.geometry.blades == 0
+        {
             return Err(format!(
                 "the stored rotor has {} wake elements, its blades need {n}",
                 self.wake.len()
@@ -242,6 +249,7 @@ impl Rotor {
         let (mut a_sum, mut v_sum, mut w_sum) = (0.0, 0.0, 0.0);
         let geometry = self.geometry;
         let mut phi = std::mem::take(&mut self.phi);
+        let mut slope = std::mem::take(&mut self.slope);
         self.each_element(motion, |_, j, e, f| {
             if !f.wet {
                 out(j, Vector2::zeros());
@@ -255,8 +263,11 @@ impl Rotor {
                 return;
             }
             let s: ElementState = if warm {
-                solve_element_near(e, &geometry, f.vx, f.vy, 0.0, phi[j])
+                let (s, k) = solve_element_near(e, &geometry, f.vx, f.vy, 0.0, phi[j], slope[j]);
+                slope[j] = k;
+                s
             } else {
+                slope[j] = 0.0;
                 solve_element(e, &geometry, f.vx, f.vy, 0.0)
             };
             phi[j] = s.phi;
@@ -264,6 +275,7 @@ impl Rotor {
             out(j, Vector2::new(-s.a * f.vx, s.a_prime * f.vy));
         });
         self.phi = phi;
+        self.slope = slope;
         if w_sum == 0.0 {
             return (0.0, 0.0);
         }
