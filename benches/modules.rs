@@ -212,9 +212,12 @@ fn model_benches(c: &mut Criterion) {
         g.bench_function(BenchmarkId::new("body_loads_one_stage", name), |b| {
             b.iter(|| sim.loads(black_box(t), black_box(&body)))
         });
-        // What the FMU adds after each communication step: every output from the state.
+        // What the FMU adds after each communication step: every output from the state, with
+        // the rotors' loads that the step left (as after every `fmi2DoStep`).
+        let mut stepped = sim.clone();
+        stepped.advance(step()).unwrap();
         g.bench_function(BenchmarkId::new("outputs", name), |b| {
-            b.iter(|| sim.outputs())
+            b.iter(|| stepped.outputs())
         });
         // The whole step, run on from the static start (the turbulent field repeats after an
         // hour, so the state stays representative however many steps criterion takes).

@@ -59,7 +59,8 @@ fn main() {
     }
 
     // The cable alone, top held still: its share of a simulated second.
-    println!("\ncable alone, 20 segments, sub-cycled over 0.02 s body steps");
+    let step = defaults.solver_step;
+    println!("\ncable alone, 20 segments, sub-cycled over {step} s body steps");
     let props = CableProperties::baseline(607.0);
     let anchor = Vector3::new(0.0, 0.0, 325.0);
     let top = Vector3::new(500.0, 0.0, 77.0);
@@ -67,16 +68,17 @@ fn main() {
     let mut cable = Cable::new(props, &nodes, 325.0);
     let flow = Flow::uniform(1.6);
     cable.solve_static(&flow, 0.0, 1e-9).unwrap();
-    let steps = 30_000;
+    let steps = (600.0 / step).round() as usize;
     let start = Instant::now();
     for k in 0..steps {
-        cable.advance(0.02, &top, &top, &flow, k as f64 * 0.02);
+        cable.advance(step, &top, &top, &flow, k as f64 * step);
     }
-    let per_second = start.elapsed().as_secs_f64() / (steps as f64 * 0.02);
+    let per_second = start.elapsed().as_secs_f64() / (steps as f64 * step);
+    let substeps = (step / cable.max_substep()).ceil();
     println!(
-        "{:.1} µs of wall time per simulated second ({} sub-steps of {:.2} ms each)",
+        "{:.1} µs of wall time per simulated second ({:.0} sub-steps of {:.2} ms each)",
         per_second * 1e6,
-        (0.02 / cable.max_substep()).ceil() as usize * 50,
-        cable.max_substep() * 1e3
+        substeps / step,
+        step / substeps * 1e3
     );
 }

@@ -59,10 +59,14 @@ impl WakeElement {
 
     /// Advances over `dt` [s] towards the new quasi-steady value `w_qs`.
     pub fn advance(&mut self, dt: f64, w_qs: Vector2<f64>, tau1: f64, tau2: f64) {
+        self.advance_by(dt, w_qs, tau1, (-dt / tau1).exp(), (-dt / tau2).exp());
+    }
+
+    /// [`WakeElement::advance`] with the filters' decay factors over `dt` given, e1 = e^(−dt/τ1)
+    /// and e2 = e^(−dt/τ2): a rotor shares e1 over its disc and e2 along each radius.
+    pub fn advance_by(&mut self, dt: f64, w_qs: Vector2<f64>, tau1: f64, e1: f64, e2: f64) {
         let rate = (w_qs - self.quasi_steady) / dt;
         let target = w_qs + rate * (OYE_K * tau1);
-        let e1 = (-dt / tau1).exp();
-        let e2 = (-dt / tau2).exp();
         // The second filter sees W_int moving from its old to its new value; taking the mean of
         // the two as its held input keeps the pair second-order in dt.
         let start = self.intermediate;

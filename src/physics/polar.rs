@@ -180,21 +180,28 @@ impl Polar {
     #[inline]
     pub fn coefficients(&self, alpha_rad: f64) -> (f64, f64, f64) {
         use std::f64::consts::{PI, TAU};
-        let mut a = alpha_rad - TAU * ((alpha_rad + PI) / TAU).floor();
+        let mut a = alpha_rad - TAU * ((alpha_rad + PI) * (1.0 / TAU)).floor();
         // Rounding can leave a hair outside [-pi, pi); the table spans it inclusive, so clamp.
         a = a.clamp(-PI, PI);
         let n = self.alpha.len();
-        let i = match self.inverse_step {
-            // `as usize` saturates (NaN gives 0); the min keeps i + 1 inside the table.
-            Some(inverse_step) => (((a + PI) * inverse_step) as usize).min(n - 2),
-            None => self
-                .alpha
-                .partition_point(|&x| x <= a)
-                .saturating_sub(1)
-                .min(n - 2),
+        let (i, t) = match self.inverse_step {
+            // Rows in steps: the index and the fraction without a division. `as usize`
+            // saturates (NaN gives 0); the min keeps i + 1 inside the table.
+            Some(inverse_step) => {
+                let x = (a + PI) * inverse_step;
+                let i = (x as usize).min(n - 2);
+                (i, x - i as f64)
+            }
+            None => {
+                let i = self
+                    .alpha
+                    .partition_point(|&x| x <= a)
+                    .saturating_sub(1)
+                    .min(n - 2);
+                let (a0, a1) = (self.alpha[i], self.alpha[i + 1]);
+                (i, (a - a0) / (a1 - a0))
+            }
         };
-        let (a0, a1) = (self.alpha[i], self.alpha[i + 1]);
-        let t = (a - a0) / (a1 - a0);
         let lerp = |v: &[f64]| v[i] + t * (v[i + 1] - v[i]);
         (lerp(&self.cl), lerp(&self.cd), lerp(&self.cm))
     }

@@ -285,46 +285,50 @@ impl Rotor {
     /// Advances the induced velocities over `dt` towards the quasi-steady solution for the
     /// present motion.
     pub fn update_wake(&mut self, motion: &BodyMotion, dt: f64) {
-        self.apply_wake(
-            motion,
-            |e, w, tau1, tau2| e.advance(dt, w, tau1, tau2),
-            true,
-        );
+        self.apply_wake(motion, Some(dt));
     }
 
     /// Sets the induced velocities to the quasi-steady solution for the present motion: the
     /// wake of a rotor that has run a long time in this state.
     pub fn settle_wake(&mut self, motion: &BodyMotion) {
-        self.apply_wake(motion, |e, w, _, _| *e = WakeElement::settled(w), false);
+        self.apply_wake(motion, None);
     }
 
-    fn apply_wake(
-        &mut self,
-        motion: &BodyMotion,
-        mut f: impl FnMut(&mut WakeElement, Vector2<f64>, f64, f64),
-        warm: bool,
-    ) {
+    /// The quasi-steady solution, and with it the filters advanced over `dt` (warm-started
+    /// from the last solution), or, without `dt`, the wake settled on it.
+    fn apply_wake(&mut self, motion: &BodyMotion, dt: Option<f64>) {
         // The filters' time constant needs the whole disc's mean induction first.
         let mut targets = std::mem::take(&mut self.scratch);
-        let (a_mean, v0) = self.quasi_steady(motion, warm, |j, w| targets[j] = w);
+        let (a_mean, v0) = self.quasi_steady(motion, dt.is_some(), |j, w| targets[j] = w);
         self.a_mean = a_mean;
         let n = self.blade.len();
-        if !warm {
-            // A settled wake is the rotating steady state: the filters pass little of what a
-            // blade meets once per turn (shear, misalignment), so each radius takes the mean
-            // over the blades, which cancels any once-per-turn part exactly for three blades.
-            let b = self.geometry.blades;
-            for i in 0..n {
-                let mean = (0..b).map(|k| targets[k * n + i]).sum::<Vector2<f64>>() / b as f64;
-                for k in 0..b {
-                    targets[k * n + i] = mean;
+        let b = self.geometry.blades;
+        match dt {
+            Some(dt) => {
+                // τ1 is the disc's and τ2 a radius's: one decay factor each.
+                let tau1 = dynamic_wake::tau1(a_mean, self.geometry.tip, v0);
+                let e1 = (-dt / tau1).exp();
+                for i in 0..n {
+                    let tau2 = dynamic_wake::tau2(tau1, self.blade[i].radius / self.geometry.tip);
+                    let e2 = (-dt / tau2).exp();
+                    for k in 0..b {
+                        let j = k * n + i;
+                        self.wake[j].advance_by(dt, targets[j], tau1, e1, e2);
+                    }
                 }
             }
-        }
-        let tau1 = dynamic_wake::tau1(a_mean, self.geometry.tip, v0);
-        for (j, w) in targets.iter().enumerate() {
-            let r = self.blade[j % n].radius / self.geometry.tip;
-            f(&mut self.wake[j], *w, tau1, dynamic_wake::tau2(tau1, r));
+            None => {
+                // A settled wake is the rotating steady state: the filters pass little of
+                // what a blade meets once per turn (shear, misalignment), so each radius takes
+                // the mean over the blades, which cancels any once-per-turn part exactly for
+                // three blades.
+                for i in 0..n {
+                    let mean = (0..b).map(|k| targets[k * n + i]).sum::<Vector2<f64>>() / b as f64;
+                    for k in 0..b {
+                        self.wake[k * n + i] = WakeElement::settled(mean);
+                    }
+                }
+            }
         }
         self.scratch = targets;
     }
