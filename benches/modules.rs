@@ -3,8 +3,8 @@
 //! A step of `Simulation::advance` evaluates:
 //!
 //! - both rotors' loads once (`Rotor::loads` ×2, extrapolated and held over the RK4 stages),
-//!   and their dynamic wake every `wake_interval` (default 0.2 s: `Rotor::update_wake` ×2 every
-//!   second step);
+//!   and their dynamic wake every `wake_interval` (default 0.3 s: `Rotor::update_wake` ×2 every
+//!   third step);
 //! - the body's other loads four times (`Simulation::loads`, one per RK4 stage: gravity,
 //!   buoyancy, hull drag, the wing, the cable's top force);
 //! - the cable once (`Cable::advance` over the step, sub-cycled);

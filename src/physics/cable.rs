@@ -262,11 +262,12 @@ impl Cable {
         let d = self.props.diameter;
         let mut f = Vector3::new(0.0, 0.0, self.weight * l);
         let u = water - v;
-        let ut = tangent * u.dot(tangent);
+        let along = u.dot(tangent);
+        let ut = tangent * along;
         let un = u - ut;
         let half_rho = 0.5 * WATER_DENSITY;
         f += un * (half_rho * self.props.cd_normal * d * l * un.norm());
-        f += ut * (half_rho * self.props.cd_tangential * PI * d * l * ut.norm());
+        f += ut * (half_rho * self.props.cd_tangential * PI * d * l * along.abs());
         f.z -= self.props.seabed_stiffness * d * l * smooth_penetration(p.z - self.seabed_depth);
         f
     }
