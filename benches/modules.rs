@@ -69,6 +69,7 @@ fn motion(flow: &Flow, t: f64) -> BodyMotion<'_> {
         rate: Vector3::zeros(),
         flow,
         time: t,
+        held_water: None,
     }
 }
 

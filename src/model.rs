@@ -231,6 +231,12 @@ pub struct Simulation {
     /// none after anything changes what they depend on.
     #[serde(skip)]
     rotor_loads_now: Option<[RotorLoads; 2]>,
+    /// The undisturbed water at the hull's drag points and then the wing's, earth frame,
+    /// sampled once per solver step at its middle for all four RK4 stages: the points move
+    /// millimetres in a step, and the field's own time step is 0.25 s. Scratch, refilled by
+    /// every step.
+    #[serde(skip)]
+    body_water: Vec<Vector3<f64>>,
 }
 
 /// What a solver step holds of the rotors: their summed wrench on the body and each one's
@@ -343,7 +349,9 @@ impl Simulation {
             mass,
             previous_rotor_loads: None,
             rotor_loads_now: None,
+            body_water: Vec::new(),
         };
+        sim.body_water = Vec::with_capacity(sim.body_water_points());
         let warning = if sim.parameters.start_at_equilibrium {
             crate::equilibrium::settle(&mut sim, true).err().map(|why| {
                 format!("{why}; starting at initial_depth, level, with the cable in its static shape instead")
@@ -529,10 +537,11 @@ impl Simulation {
             let held = now.at_middle(&self.previous_rotor_loads, dt);
             self.previous_rotor_loads = Some(now);
             let spins = [self.rotors[0].spin(), self.rotors[1].spin()];
+            self.hold_body_water(t + 0.5 * dt, &start);
             let mut x = rk4(
                 |stage, x| {
                     let s = BodyState::from_vector(x);
-                    let mut w = self.body_loads(stage, &s, stage - t);
+                    let mut w = self.body_loads(stage, &s, stage - t, Some(&self.body_water));
                     w += held.wrench;
                     w.moment += gyroscopic_moment(&s.rate, &spins);
                     rigid_body::derivative(&s, &self.mass, &w)
@@ -649,6 +658,7 @@ impl Simulation {
     /// state fits them.
     pub fn restore_tables(&mut self) -> Result<(), String> {
         validate(&self.parameters)?;
+        self.body_water = Vec::with_capacity(self.body_water_points());
         let blade = blade(self.parameters.blade_elements)?;
         for r in &mut self.rotors {
             r.attach_blade(blade.clone())?;
@@ -658,21 +668,49 @@ impl Simulation {
 
     /// Loads on the body without the rotors, body frame, about the origin.
     pub fn loads(&self, t: f64, s: &BodyState) -> Wrench {
-        self.body_loads(t, s, 0.0)
+        self.body_loads(t, s, 0.0, None)
     }
 
-    /// [`Simulation::loads`] `cable_ahead` seconds after the cable's free nodes were advanced.
-    fn body_loads(&self, t: f64, s: &BodyState, cable_ahead: f64) -> Wrench {
+    fn body_water_points(&self) -> usize {
+        self.hull.drag_points().count() + self.wing.points().len()
+    }
+
+    /// Samples the water at the hull's drag points and the wing's, at body state `s` and time
+    /// `t`, into `body_water`.
+    fn hold_body_water(&mut self, t: f64, s: &BodyState) {
+        let m = motion(&self.flow, t, s);
+        self.body_water.clear();
+        let points = self.hull.drag_points().chain(self.wing.points());
+        self.body_water.extend(points.map(|c| m.water(c)));
+    }
+
+    /// [`Simulation::loads`] `cable_ahead` seconds after the cable's free nodes were advanced,
+    /// with the hull and the wing in `held_water` (in `hold_body_water`'s order) if given.
+    fn body_loads(
+        &self,
+        t: f64,
+        s: &BodyState,
+        cable_ahead: f64,
+        held_water: Option<&[Vector3<f64>]>,
+    ) -> Wrench {
         let rot = frames::body_to_earth(&s.attitude);
         let gravity_earth = Vector3::new(0.0, 0.0, self.mass.mass * GRAVITY);
         let mut total = Wrench::at(&self.mass.cg, rot.inverse_transform_vector(&gravity_earth));
         total += self.hull.buoyancy(&s.position, &rot).0;
         let motion = motion(&self.flow, t, s);
+        let hull_points = held_water.map_or(0, |w| w.len() - self.wing.points().len());
         if self.options.hull_drag {
-            total += self.hull.drag(&motion);
+            total += self.hull.drag(&BodyMotion {
+                held_water: held_water.map(|w| &w[..hull_points]),
+                ..motion
+            });
         }
         if self.options.wing {
-            total += self.wing.loads(&motion).wrench;
+            let wing = BodyMotion {
+                held_water: held_water.map(|w| &w[hull_points..]),
+                ..motion
+            };
+            total += self.wing.loads(&wing).wrench;
         }
         if self.options.mooring {
             let (top, top_vel) = Self::attachment(s);
@@ -857,6 +895,7 @@ fn motion<'a>(flow: &'a Flow, t: f64, s: &BodyState) -> BodyMotion<'a> {
         rate: s.rate,
         flow,
         time: t,
+        held_water: None,
     }
 }
 

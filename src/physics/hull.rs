@@ -60,6 +60,12 @@ pub struct EndFace {
 pub struct Hull {
     pub strips: Vec<Strip>,
     pub ends: Vec<EndFace>,
+    /// Σ V and Σ V·c over the strips [m³, m⁴], and the largest |c| + h/2 [m]: below that depth
+    /// every strip is under water whatever the attitude, and the buoyancy needs no sum over
+    /// the strips.
+    volume: f64,
+    volume_moment: Vector3<f64>,
+    reach: f64,
 }
 
 /// Displaced volume beyond the bare hull's [m³], spread along the tank so that the centre of
@@ -151,7 +157,19 @@ impl Hull {
                 });
             }
         }
-        Hull { strips, ends }
+        let volume = strips.iter().map(|s| s.volume).sum();
+        let volume_moment = strips.iter().map(|s| s.centre * s.volume).sum();
+        let reach = strips
+            .iter()
+            .map(|s| s.centre.norm() + 0.5 * s.height)
+            .fold(0.0, f64::max);
+        Hull {
+            strips,
+            ends,
+            volume,
+            volume_moment,
+            reach,
+        }
     }
 
     /// The dimensions the added mass is computed from.
@@ -170,13 +188,22 @@ impl Hull {
 
     /// Displaced volume when fully submerged [m³].
     pub fn volume(&self) -> f64 {
-        self.strips.iter().map(|s| s.volume).sum()
+        self.volume
     }
 
     /// Buoyancy of the hull at `position` (earth frame) with attitude `rot` (body to earth):
     /// the wrench in the body frame and the magnitude of the buoyant force [N].
     pub fn buoyancy(&self, position: &Vector3<f64>, rot: &Rotation3<f64>) -> (Wrench, f64) {
         let up_in_body = rot.inverse_transform_vector(&-Vector3::z());
+        let weight_of_water = WATER_DENSITY * GRAVITY;
+        if position.z > self.reach {
+            let total = weight_of_water * self.volume;
+            let w = Wrench {
+                force: up_in_body * total,
+                moment: self.volume_moment.cross(&up_in_body) * weight_of_water,
+            };
+            return (w, total);
+        }
         let mut w = Wrench::default();
         let mut total = 0.0;
         for s in &self.strips {
@@ -188,19 +215,33 @@ impl Hull {
         (w, total)
     }
 
+    /// The points where [`Hull::drag`] takes the water, in its order (the index of
+    /// `BodyMotion::held_water`).
+    pub fn drag_points(&self) -> impl Iterator<Item = &Vector3<f64>> {
+        self.strips
+            .iter()
+            .filter(|s| s.cross_drag_area > 0.0)
+            .map(|s| &s.centre)
+            .chain(self.ends.iter().map(|e| &e.centre))
+    }
+
     /// Quadratic drag of the water flowing past the hull, body frame.
     pub fn drag(&self, motion: &BodyMotion) -> Wrench {
         let half_rho = 0.5 * WATER_DENSITY;
         let mut w = Wrench::default();
-        for s in self.strips.iter().filter(|s| s.cross_drag_area > 0.0) {
-            let (u, at) = motion.relative_water(&s.centre);
+        let crossed = self.strips.iter().filter(|s| s.cross_drag_area > 0.0);
+        let mut i = 0;
+        for s in crossed {
+            let (u, at) = motion.relative_water_at(i, &s.centre);
+            i += 1;
             let depth = at.z;
             let normal = u - s.axis * u.dot(&s.axis);
             let k = half_rho * s.cross_drag_area * submerged_fraction(depth, s.height);
             w += Wrench::at(&s.centre, normal * (k * normal.norm()));
         }
         for e in &self.ends {
-            let (u, at) = motion.relative_water(&e.centre);
+            let (u, at) = motion.relative_water_at(i, &e.centre);
+            i += 1;
             let depth = at.z;
             let ua = u.dot(&e.axis);
             let k = half_rho * e.axial_drag_area * submerged_fraction(depth, e.height);
@@ -286,6 +327,29 @@ mod tests {
     }
 
     #[test]
+    fn deep_buoyancy_is_the_strips_sum() {
+        // Below `reach` the closed form stands in for the sum over the strips.
+        let hull = Hull::baseline();
+        let rot = crate::physics::frames::body_to_earth(&crate::physics::frames::attitude(
+            0.3, -0.4, 1.0,
+        ));
+        let position = Vector3::new(5.0, -2.0, hull.reach + 0.01);
+        let up = rot.inverse_transform_vector(&-Vector3::z());
+        let mut sum = Wrench::default();
+        for st in &hull.strips {
+            let depth = position.z + (rot * st.centre).z;
+            assert_eq!(submerged_fraction(depth, st.height), 1.0);
+            sum += Wrench::at(&st.centre, up * (WATER_DENSITY * GRAVITY * st.volume));
+        }
+        let (w, b) = hull.buoyancy(&position, &rot);
+        assert!((w.force - sum.force).norm() < 1e-9 * b);
+        assert!((w.moment - sum.moment).norm() < 1e-9 * b);
+        // Just above it, the strips are summed; at this attitude all still under water.
+        let (above, _) = hull.buoyancy(&Vector3::new(5.0, -2.0, hull.reach - 0.01), &rot);
+        assert!((above.force - w.force).norm() < 1e-9 * b);
+    }
+
+    #[test]
     fn cross_flow_drag_on_the_level_hull_by_hand() {
         // Water 1 m/s downward past the level body at rest: the drag pushes the body down
         // with ½ρ·Cd·(projected area)·1², tank 2.2 × 15 and two nacelles 6 × 4 at Cd 1.
@@ -300,6 +364,7 @@ mod tests {
             rate: Vector3::zeros(),
             flow: &still,
             time: 0.0,
+            held_water: None,
         });
         let expected = 0.5 * WATER_DENSITY * (2.2 * 15.0 + 2.0 * 6.0 * 4.0);
         assert!((up.force.z - expected).abs() < 1e-6 * expected);

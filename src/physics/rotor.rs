@@ -425,6 +425,7 @@ mod tests {
             rate: Vector3::zeros(),
             flow,
             time: 0.0,
+            held_water: None,
         }
     }
 

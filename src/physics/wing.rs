@@ -75,12 +75,17 @@ impl Wing {
         }
     }
 
+    /// The strips' points, in the order of `BodyMotion::held_water`.
+    pub fn points(&self) -> &[Vector3<f64>] {
+        &self.points
+    }
+
     /// Loads on the wing, body frame about the origin.
     pub fn loads(&self, motion: &BodyMotion) -> WingLoads {
         let area = self.chord * self.span;
         let mut out = WingLoads::default();
-        for p in &self.points {
-            let (u, at) = motion.relative_water(p);
+        for (i, p) in self.points.iter().enumerate() {
+            let (u, at) = motion.relative_water_at(i, p);
             // In the section's plane (x–z of the body): the spanwise component does not count.
             let (ux, uz) = (u.x, u.z);
             let speed2 = ux * ux + uz * uz;
@@ -123,6 +128,7 @@ mod tests {
             rate,
             flow,
             time: 0.0,
+            held_water: None,
         })
     }
 
