@@ -29,7 +29,7 @@ use super::rotor_blade::BladeElement;
 use super::wrench::Wrench;
 use nalgebra::{Vector2, Vector3};
 use serde::{Deserialize, Serialize};
-use std::f64::consts::PI;
+use std::f64::consts::{FRAC_PI_2, PI};
 use std::sync::Arc;
 
 /// Rotor inertia about its shaft [kg m²] (seed Table 1, each).
@@ -262,7 +262,10 @@ impl Rotor {
                 out(j, Vector2::zeros());
                 return;
             }
-            let s: ElementState = if warm {
+            // Settling starts warm too when the last solution lies where the bracketed search
+            // looks first, (0, π/2): the root there is unique (Ning 2014), so both find it, and
+            // the static start's many settles get cheap. Elsewhere it starts cold.
+            let s: ElementState = if warm || (phi[j] > 0.0 && phi[j] < FRAC_PI_2) {
                 let (s, k) = solve_element_near(e, &geometry, f.vx, f.vy, 0.0, phi[j], slope[j]);
                 slope[j] = k;
                 s
