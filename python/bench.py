@@ -10,7 +10,10 @@ What each figure includes:
 - start: what simulate_fmu does before its first step returns: setting the start values,
   fmi2EnterInitializationMode/fmi2ExitInitializationMode (the static equilibrium and the
   turbulence field's generation) and the first 0.1 s doStep;
-- stepping: the other 11,999 doStep calls with FMPy's recorder reading the outputs after each.
+- stepping: the other 11,999 doStep calls with FMPy's recorder reading the outputs after each:
+  every output (FMPy's default), the seed paper's three (depth, pitch, power), or power alone.
+  FMPy's getReal of all 80 outputs costs about 17 µs in Python against 3 µs for the FMU's own
+  fmi2GetReal, so the first case measures FMPy's recorder as much as the model.
 The real-time factor of the run is 1200 s over start + stepping (load excluded); the stepping
 factor leaves the start out too. Repeated, since the machine is shared: best and median.
 """
@@ -87,7 +90,12 @@ def main():
         f"{'recorded':>18} {'instantiate':>12} {'start':>9} {'stepping':>10} {'per doStep':>11} "
         f"{'real-time factor':>17} {'(stepping only)':>16}"
     )
-    for label, output in [(f"all {len(outputs)} outputs", None), ("power only", ["power"])]:
+    cases = [
+        (f"all {len(outputs)} outputs", None),
+        ("depth, pitch, power", ["depth", "pitch", "power"]),
+        ("power only", ["power"]),
+    ]
+    for label, output in cases:
         print(header)
         runs = [run(unzipdir, model_description, output) for _ in range(args.repeats)]
         for instantiate, start, stepping in runs:

@@ -106,8 +106,11 @@ const _: () = assert!((2 * (NY - 1)).is_power_of_two() && (2 * (NZ - 1)).is_powe
 
 /// Number of the highest spectral line + 1: lines k = 1 … LINES − 1 (f < F_HI).
 const LINES: usize = SAMPLES / 2;
-/// Below this coherence of the nearest nodes the coherence matrix is the identity.
-const IDENTITY_COHERENCE: f64 = 1e-16;
+/// Below this coherence of the nearest nodes the coherence matrix is the identity: under the
+/// f32 storage's resolution (6e-8). Against 1e-16, 1 % of the stored values move by one f32
+/// ulp and the generation takes 27 ms instead of 38 ms (half the lines need no Cholesky
+/// factor).
+const IDENTITY_COHERENCE: f64 = 1e-8;
 
 /// What a field is generated for. The field is a deterministic function of these values.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
