@@ -221,13 +221,15 @@ impl TurbulenceField {
         let shape_sum: f64 = (1..LINES).map(shape).sum::<f64>() * df;
         let level = sigma * sigma / shape_sum;
 
-        let pos: Vec<(f64, f64)> = (0..NODES).map(|m| node_offset(m % NY, m / NY)).collect();
-        let mut dist = SMatrix::<f64, NODES, NODES>::zeros();
-        for j in 0..NODES {
-            for m in 0..NODES {
-                dist[(j, m)] = (pos[j].0 - pos[m].0).hypot(pos[j].1 - pos[m].1);
-            }
-        }
+        // On the regular grid a pair of nodes is NY·NZ offsets (|Δiy|, |Δiz|) apart: the
+        // coherence needs one exponential per offset and line, not one per pair.
+        let offset =
+            |j: usize, m: usize| (j % NY).abs_diff(m % NY) + NY * (j / NY).abs_diff(m / NY);
+        let distance: [f64; NODES] = std::array::from_fn(|o| {
+            let (dy, dz) = ((o % NY) as f64, (o / NY) as f64);
+            SPACING * dy.hypot(dz)
+        });
+        let mut coherence = [0.0; NODES];
 
         let mut rng = ChaCha8Rng::seed_from_u64(spec.seed);
         let mut coef = vec![Complex::new(0.0, 0.0); 3 * NODES * LINES];
@@ -251,9 +253,12 @@ impl TurbulenceField {
                 }
                 continue;
             }
+            for (c, d) in coherence.iter_mut().zip(distance) {
+                *c = (-decay * d).exp();
+            }
             for j in 0..NODES {
                 for m in 0..j {
-                    let v = (-decay * dist[(j, m)]).exp();
+                    let v = coherence[offset(j, m)];
                     coh[(j, m)] = v;
                     coh[(m, j)] = v;
                 }
@@ -413,8 +418,8 @@ impl UnitPhasors {
         let coarse = self.0[(m >> low_bits) as usize];
         let x = TAU * ((m & ((1 << low_bits) - 1)) as f64 * (1.0 / (1u64 << 53) as f64));
         let x2 = x * x;
-        let sin = x * (1.0 - x2 / 6.0 * (1.0 - x2 / 20.0));
-        let cos = 1.0 - x2 / 2.0 * (1.0 - x2 / 12.0 * (1.0 - x2 / 30.0));
+        let sin = x * (1.0 - x2 * (1.0 / 6.0) * (1.0 - x2 * (1.0 / 20.0)));
+        let cos = 1.0 - x2 * 0.5 * (1.0 - x2 * (1.0 / 12.0) * (1.0 - x2 * (1.0 / 30.0)));
         coarse * Complex::new(cos, sin)
     }
 }
