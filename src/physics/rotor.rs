@@ -72,7 +72,7 @@ pub struct Rotor {
 }
 
 /// What a rotor does at one instant.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct RotorLoads {
     /// Force and moment on the body: thrust, the blades' in-plane forces and the generator's
     /// reaction (the seed's replacement of the aerodynamic by the electromechanical torque).
