@@ -14,6 +14,7 @@
 
 use dual_rotor_oct::fmi::values::Values;
 use dual_rotor_oct::model::{Parameters, Simulation};
+use dual_rotor_oct::physics::cable::IMPLICIT_SUBSTEP;
 use dual_rotor_oct::physics::turbulence::TurbulenceField;
 use std::hint::black_box;
 use std::time::Instant;
@@ -93,7 +94,7 @@ fn curve(title: &str, x: &str, cases: &[(usize, usize)], pick: impl Fn(usize, us
         let n = pick(segments, elements);
         points.push((n as f64, per_step));
         let extra = if x == "segments" {
-            let substeps = (solver_step / sim.cable().max_substep() * (1.0 - 1e-12)).ceil();
+            let substeps = (solver_step / IMPLICIT_SUBSTEP * (1.0 - 1e-12)).ceil();
             work.push((n as f64 * substeps, per_step));
             format!("   ({substeps} cable sub-steps per step)")
         } else {

@@ -6,7 +6,7 @@
 
 use dual_rotor_oct::fmi::values::Values;
 use dual_rotor_oct::model::{Inputs, Parameters, Simulation};
-use dual_rotor_oct::physics::cable::{Cable, CableProperties};
+use dual_rotor_oct::physics::cable::{Cable, CableProperties, IMPLICIT_SUBSTEP};
 use dual_rotor_oct::physics::flow::Flow;
 use nalgebra::Vector3;
 use std::time::Instant;
@@ -74,7 +74,7 @@ fn main() {
         cable.advance(step, &top, &top, &flow, k as f64 * step);
     }
     let per_second = start.elapsed().as_secs_f64() / (steps as f64 * step);
-    let substeps = (step / cable.max_substep()).ceil();
+    let substeps = (step / IMPLICIT_SUBSTEP * (1.0 - 1e-12)).ceil();
     println!(
         "{:.1} µs of wall time per simulated second ({:.0} sub-steps of {:.2} ms each)",
         per_second * 1e6,

@@ -9,10 +9,15 @@
 //! current reaches every node through [`Flow::velocity`].
 //!
 //! Integration: the axial waves of this line (20 segments: 2√(k/m) ≈ 190 rad/s) are far faster
-//! than the body, so the cable is sub-cycled within each body step with semi-implicit
-//! (symplectic) Euler, its top node moved along the body's attachment point, and the seabed
-//! damper — overdamped at MoorDyn's cBot — treated implicitly so it never limits the step. The
-//! sub-step is set once, from the highest axial frequency and damping, at construction.
+//! than the body. Within each body step the cable takes linearly implicit Euler sub-steps of
+//! at most [`IMPLICIT_SUBSTEP`], its top node moved along the body's attachment point: the
+//! segments' axial stiffness and damping, the sag's geometric stiffness and the seabed's
+//! spring and damper act at the sub-step's end (one symmetric block-tridiagonal solve, linear
+//! in N), drag and weight at its start. No wave limits the sub-step, so the cost per body step
+//! is linear in the segments; against the explicit symplectic scheme at its stability limit
+//! (sub-steps of 5 ms at N = 20), 300 s in TI 10 % with a ballast step move the depth by 1 mm,
+//! the top tension by 0.7 kN (0.09 %) and the power by 0.55 kW (0.12 %). The static
+//! relaxation keeps the explicit scheme.
 //!
 //! Properties (REFERENCE.md §2, the FAU model mask; seed Table 1): length 607 m, diameter
 //! 0.16 m, 46 kg/m, EA 3.91e8 N, normal Cd 1.5. Other coefficients:
@@ -107,8 +112,16 @@ pub struct Cable {
     /// millimetres within a body step and the flow field changes over a quarter second, so the
     /// sub-steps share one sample.
     water: Vec<Vector3<f64>>,
-    /// Longest stable sub-step [s].
+    /// Longest stable sub-step of the explicit scheme [s], which the static relaxation uses.
     max_substep: f64,
+    /// Scratch of the implicit sub-step: per segment its direction and the coefficients of its
+    /// block α·I + β·q qᵀ; per free node the inverse of its eliminated diagonal block and its
+    /// eliminated right-hand side.
+    segment_direction: Vec<Vector3<f64>>,
+    segment_alpha: Vec<f64>,
+    segment_beta: Vec<f64>,
+    eliminated_inverse: Vec<Matrix3<f64>>,
+    eliminated_rhs: Vec<Vector3<f64>>,
     /// Axial stiffness in compression [N]: zero, except while Newton searches for the static
     /// shape (see [`Cable::solve_static`]).
     compression_stiffness: f64,
@@ -126,12 +139,11 @@ impl Cable {
         let mass = mu * l0;
         let displaced = WATER_DENSITY * props.area() * l0;
         let mass_tangential = mass + props.ca_tangential * displaced;
-        // Highest axial mode of a spring chain, ω = 2√(k/m), and its damping ratio. Symplectic
-        // Euler stays stable for ω·dt < 2(√(1+ζ²) − ζ); 0.8 of that leaves room for the
-        // slower transverse, drag and seabed terms (the seabed spring's √(k/m) is 85 rad/s at
-        // N = 20, the drag's rate about 6 1/s, against ω = 190 rad/s). Against half the limit,
-        // 300 s in TI 10 % moves the depth by 23 µm and the top tension by 15 N (of 778 kN);
-        // N = 4…200 run stably.
+        // The static relaxation's explicit step. Highest axial mode of a spring chain,
+        // ω = 2√(k/m), and its damping ratio: symplectic Euler stays stable for
+        // ω·dt < 2(√(1+ζ²) − ζ); 0.8 of that leaves room for the slower transverse, drag and
+        // seabed terms (the seabed spring's √(k/m) is 85 rad/s at N = 20, the drag's rate
+        // about 6 1/s, against ω = 190 rad/s).
         let omega = 2.0 * (ea / l0 / mass_tangential).sqrt();
         let zeta = (ba / l0) * 2.0 / (2.0 * (ea / l0 * mass_tangential).sqrt());
         let max_substep = 0.8 * 2.0 * ((1.0 + zeta * zeta).sqrt() - zeta) / omega;
@@ -150,6 +162,11 @@ impl Cable {
             water: vec![Vector3::zeros(); n + 1],
             tension: vec![0.0; n],
             max_substep,
+            segment_direction: vec![Vector3::zeros(); n],
+            segment_alpha: vec![0.0; n],
+            segment_beta: vec![0.0; n],
+            eliminated_inverse: vec![Matrix3::zeros(); n + 1],
+            eliminated_rhs: vec![Vector3::zeros(); n + 1],
             compression_stiffness: 0.0,
             props,
         }
@@ -165,10 +182,6 @@ impl Cable {
 
     pub fn nodes(&self) -> &[Vector3<f64>] {
         &self.pos
-    }
-
-    pub fn max_substep(&self) -> f64 {
-        self.max_substep
     }
 
     /// Tension [N] of each segment at the last force evaluation, anchor first.
@@ -312,7 +325,10 @@ impl Cable {
     }
 
     /// Advances the free nodes over `h` while the top node moves in a straight line from
-    /// `top_start` to `top_end`.
+    /// `top_start` to `top_end`, in linearly implicit Euler sub-steps no longer than
+    /// [`IMPLICIT_SUBSTEP`]: the axial stiffness and damping, the sag's geometric stiffness and
+    /// the seabed act at the sub-step's end, so no wave of the line limits it, and the cost is
+    /// linear in the segments.
     pub fn advance(
         &mut self,
         h: f64,
@@ -322,32 +338,118 @@ impl Cable {
         t: f64,
     ) {
         let n = self.segments();
-        let substeps = (h / self.max_substep).ceil().max(1.0) as usize;
+        let substeps = (h / IMPLICIT_SUBSTEP * (1.0 - 1e-12)).ceil().max(1.0) as usize;
         let dt = h / substeps as f64;
         let top_vel = (top_end - top_start) / h;
-        let seabed_rate = self.props.seabed_damping * self.props.diameter * self.l0;
         self.sample_water(flow, t);
         for k in 0..substeps {
             self.pos[n] = top_start + top_vel * (k as f64 * dt);
             self.vel[n] = top_vel;
-            self.evaluate_held();
-            for i in 1..n {
-                let tangent = self.tangent[i];
-                let f = self.force[i];
-                let ft = tangent * f.dot(&tangent);
-                let mut v = self.vel[i]
-                    + (f - ft) * (dt / self.mass_normal)
-                    + ft * (dt / self.mass_tangential);
-                if self.pos[i].z > self.seabed_depth {
-                    // Implicit seabed damper on the vertical velocity.
-                    v.z /= 1.0 + dt * seabed_rate / self.mass_normal;
-                }
-                self.vel[i] = v;
-                self.pos[i] += v * dt;
-            }
+            self.implicit_substep(dt);
         }
         self.pos[n] = *top_end;
         self.vel[n] = top_vel;
+    }
+
+    /// One sub-step of the free nodes, the top node moving at its velocity: with the forces F
+    /// at the present state, their Jacobians J_x (each taut segment's k·q qᵀ plus the sag's
+    /// T/l·(I − q qᵀ), the seabed spring) and J_v (the segments' BA/l0·q qᵀ, the seabed
+    /// damper), the new velocities solve (M − dt·J_v − dt²·J_x)·v′ = M·v + dt·(F − J_v·v), a
+    /// symmetric block-tridiagonal system solved by block elimination; then x′ = x + dt·v′.
+    /// Drag and weight stay explicit.
+    fn implicit_substep(&mut self, dt: f64) {
+        let n = self.segments();
+        self.evaluate_held();
+        let ea = self.props.axial_stiffness;
+        for j in 0..n {
+            let d = self.pos[j + 1] - self.pos[j];
+            let len = d.norm();
+            let q = d / len;
+            let strain = len / self.l0 - 1.0;
+            let (axial, elastic) = if strain > 0.0 {
+                (ea / self.l0, ea * strain)
+            } else {
+                (
+                    self.compression_stiffness / self.l0,
+                    self.compression_stiffness * strain,
+                )
+            };
+            let geometric = elastic.max(0.0) / len;
+            self.segment_direction[j] = q;
+            self.segment_alpha[j] = dt * dt * geometric;
+            self.segment_beta[j] = dt * self.ba / self.l0 + dt * dt * (axial - geometric);
+        }
+        let block = |s: &Self, j: usize| -> Matrix3<f64> {
+            let q = s.segment_direction[j];
+            Matrix3::identity() * s.segment_alpha[j] + q * q.transpose() * s.segment_beta[j]
+        };
+        let seabed_rate = self.props.seabed_damping * self.props.diameter * self.l0;
+        let seabed_stiffness = self.props.seabed_stiffness * self.props.diameter * self.l0;
+        let damping = |s: &Self, j: usize, a: &Vector3<f64>, b: &Vector3<f64>| -> Vector3<f64> {
+            // dt·C_j·(a − b) of segment j.
+            let q = s.segment_direction[j];
+            q * (dt * s.ba / s.l0 * q.dot(&(a - b)))
+        };
+        let singular = Matrix3::from_element(f64::NAN);
+        for i in 1..n {
+            let t = self.tangent[i];
+            let v = self.vel[i];
+            let mass = Matrix3::identity() * self.mass_normal
+                + t * t.transpose() * (self.mass_tangential - self.mass_normal);
+            let mut diagonal = mass + block(self, i - 1) + block(self, i);
+            let mut rhs = mass * v
+                + self.force[i] * dt
+                + damping(self, i, &v, &self.vel[i + 1])
+                + damping(self, i - 1, &v, &self.vel[i - 1]);
+            let penetration = self.pos[i].z - self.seabed_depth;
+            if penetration > 0.0 {
+                diagonal[(2, 2)] += dt * seabed_rate;
+            }
+            diagonal[(2, 2)] += dt * dt * seabed_stiffness * smooth_penetration_slope(penetration);
+            if i + 1 == n {
+                // The top's velocity over the sub-step is known: its column goes to the right.
+                rhs += block(self, i) * self.vel[n];
+            }
+            if i > 1 {
+                let coupling = block(self, i - 1);
+                let s = coupling * self.eliminated_inverse[i - 1];
+                diagonal -= s * coupling;
+                rhs += s * self.eliminated_rhs[i - 1];
+            }
+            self.eliminated_inverse[i] = diagonal.try_inverse().unwrap_or(singular);
+            self.eliminated_rhs[i] = rhs;
+        }
+        let mut next = Vector3::zeros();
+        for i in (1..n).rev() {
+            let mut rhs = self.eliminated_rhs[i];
+            if i + 1 < n {
+                rhs += block(self, i) * next;
+            }
+            next = self.eliminated_inverse[i] * rhs;
+            self.vel[i] = next;
+            self.pos[i] += next * dt;
+        }
+    }
+
+    /// One symplectic Euler sub-step of the free nodes with the forces of the present state,
+    /// the seabed damper implicit: the static relaxation's dynamics.
+    fn explicit_substep(&mut self, dt: f64) {
+        let n = self.segments();
+        let seabed_rate = self.props.seabed_damping * self.props.diameter * self.l0;
+        self.evaluate_held();
+        for i in 1..n {
+            let tangent = self.tangent[i];
+            let f = self.force[i];
+            let ft = tangent * f.dot(&tangent);
+            let mut v =
+                self.vel[i] + (f - ft) * (dt / self.mass_normal) + ft * (dt / self.mass_tangential);
+            if self.pos[i].z > self.seabed_depth {
+                // Implicit seabed damper on the vertical velocity.
+                v.z /= 1.0 + dt * seabed_rate / self.mass_normal;
+            }
+            self.vel[i] = v;
+            self.pos[i] += v * dt;
+        }
     }
 
     /// Kinetic energy of the free nodes with their added mass plus the potential of wet
@@ -392,7 +494,10 @@ impl Cable {
         let node_weight = self.weight * self.l0;
         let mut last_kinetic = 0.0;
         for step in 0..max_steps {
-            self.advance(dt, &top, &top, flow, t);
+            self.sample_water(flow, t);
+            self.pos[n] = top;
+            self.vel[n] = Vector3::zeros();
+            self.explicit_substep(dt);
             let kinetic: f64 = self.vel[1..n].iter().map(|v| v.norm_squared()).sum();
             if kinetic < last_kinetic {
                 self.vel.iter_mut().for_each(|v| *v = Vector3::zeros());
@@ -579,6 +684,23 @@ impl Cable {
 /// Width over which the seabed spring engages [m]: a millimetre, far below anything the line's
 /// shape resolves, so that the contact force is smooth and Newton's method converges on it.
 const SEABED_SMOOTHING: f64 = 1e-3;
+
+/// Longest sub-step of the implicit scheme [s]: no stability limit, so an accuracy choice,
+/// for the line's slow transverse swing and the explicit drag.
+pub const IMPLICIT_SUBSTEP: f64 = 0.05;
+
+/// The slope of [`smooth_penetration`]: the logistic function of p/δ.
+#[inline]
+fn smooth_penetration_slope(p: f64) -> f64 {
+    let x = p / SEABED_SMOOTHING;
+    if x > 30.0 {
+        1.0
+    } else if x < -30.0 {
+        0.0
+    } else {
+        1.0 / (1.0 + (-x).exp())
+    }
+}
 
 /// max(p, 0), smoothed: δ·ln(1 + e^(p/δ)), exact to 4.5e-5·δ beyond ten widths.
 #[inline]
