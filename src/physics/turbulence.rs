@@ -283,37 +283,43 @@ impl TurbulenceField {
         let mut scratch = vec![Complex::new(0.0, 0.0); fft.get_inplace_scratch_len()];
         let series = 3 * NODES;
         let mut data = vec![0f32; series * SAMPLES];
-        let i = Complex::new(0.0, 1.0);
+        let zero = [Complex::new(0.0, 0.0); LINES];
+        let scale = |ss: f64| {
+            if ss > 0.0 {
+                sigma / (ss / SAMPLES as f64).sqrt()
+            } else {
+                0.0
+            }
+        };
         for a in (0..series).step_by(2) {
             let b = a + 1;
-            buf.fill(Complex::new(0.0, 0.0));
+            let xa = &coef[a * LINES..(a + 1) * LINES];
+            let xb = if b < series {
+                &coef[b * LINES..(b + 1) * LINES]
+            } else {
+                &zero[..]
+            };
+            // Every line but k = 0 and the Nyquist line, both zero, is written.
+            buf[0] = Complex::new(0.0, 0.0);
+            buf[LINES] = Complex::new(0.0, 0.0);
             for k in 1..LINES {
-                let xa = coef[a * LINES + k];
-                let xb = if b < series {
-                    coef[b * LINES + k]
-                } else {
-                    Complex::new(0.0, 0.0)
-                };
-                buf[k] = xa + i * xb;
-                buf[SAMPLES - k] = xa.conj() + i * xb.conj();
+                let (p, q) = (xa[k], xb[k]);
+                buf[k] = Complex::new(p.re - q.im, p.im + q.re);
+                buf[SAMPLES - k] = Complex::new(p.re + q.im, q.re - p.im);
             }
             fft.process_with_scratch(&mut buf, &mut scratch);
             // Each series to exactly σ over the record (its mean is zero: no line k = 0).
             let (ssa, ssb) = buf.iter().fold((0.0, 0.0), |(sa, sb), z| {
                 (sa + z.re * z.re, sb + z.im * z.im)
             });
-            let scale = |ss: f64| {
-                if ss > 0.0 {
-                    sigma / (ss / SAMPLES as f64).sqrt()
-                } else {
-                    0.0
-                }
-            };
             let (ga, gb) = (scale(ssa), scale(ssb));
-            for (n, z) in buf.iter().enumerate() {
-                data[a * SAMPLES + n] = (z.re * ga) as f32;
-                if b < series {
-                    data[b * SAMPLES + n] = (z.im * gb) as f32;
+            let (da, rest) = data[a * SAMPLES..].split_at_mut(SAMPLES);
+            for (d, z) in da.iter_mut().zip(&buf) {
+                *d = (z.re * ga) as f32;
+            }
+            if b < series {
+                for (d, z) in rest[..SAMPLES].iter_mut().zip(&buf) {
+                    *d = (z.im * gb) as f32;
                 }
             }
         }
