@@ -114,12 +114,11 @@ pub struct Cable {
     water: Vec<Vector3<f64>>,
     /// Longest stable sub-step of the explicit scheme [s], which the static relaxation uses.
     max_substep: f64,
-    /// Scratch of the implicit sub-step: per segment its direction and the coefficients of its
-    /// block α·I + β·q qᵀ; per free node the inverse of its eliminated diagonal block and its
+    /// Scratch of the implicit sub-step: per segment its direction and its coupling block
+    /// dt·C + dt²·K; per free node the inverse of its eliminated diagonal block and its
     /// eliminated right-hand side.
     segment_direction: Vec<Vector3<f64>>,
-    segment_alpha: Vec<f64>,
-    segment_beta: Vec<f64>,
+    segment_block: Vec<Matrix3<f64>>,
     eliminated_inverse: Vec<Matrix3<f64>>,
     eliminated_rhs: Vec<Vector3<f64>>,
     /// Axial stiffness in compression [N]: zero, except while Newton searches for the static
@@ -163,8 +162,7 @@ impl Cable {
             tension: vec![0.0; n],
             max_substep,
             segment_direction: vec![Vector3::zeros(); n],
-            segment_alpha: vec![0.0; n],
-            segment_beta: vec![0.0; n],
+            segment_block: vec![Matrix3::zeros(); n],
             eliminated_inverse: vec![Matrix3::zeros(); n + 1],
             eliminated_rhs: vec![Vector3::zeros(); n + 1],
             compression_stiffness: 0.0,
@@ -376,13 +374,9 @@ impl Cable {
             };
             let geometric = elastic.max(0.0) / len;
             self.segment_direction[j] = q;
-            self.segment_alpha[j] = dt * dt * geometric;
-            self.segment_beta[j] = dt * self.ba / self.l0 + dt * dt * (axial - geometric);
+            self.segment_block[j] = Matrix3::identity() * (dt * dt * geometric)
+                + q * q.transpose() * (dt * self.ba / self.l0 + dt * dt * (axial - geometric));
         }
-        let block = |s: &Self, j: usize| -> Matrix3<f64> {
-            let q = s.segment_direction[j];
-            Matrix3::identity() * s.segment_alpha[j] + q * q.transpose() * s.segment_beta[j]
-        };
         let seabed_rate = self.props.seabed_damping * self.props.diameter * self.l0;
         let seabed_stiffness = self.props.seabed_stiffness * self.props.diameter * self.l0;
         let damping = |s: &Self, j: usize, a: &Vector3<f64>, b: &Vector3<f64>| -> Vector3<f64> {
@@ -396,7 +390,7 @@ impl Cable {
             let v = self.vel[i];
             let mass = Matrix3::identity() * self.mass_normal
                 + t * t.transpose() * (self.mass_tangential - self.mass_normal);
-            let mut diagonal = mass + block(self, i - 1) + block(self, i);
+            let mut diagonal = mass + self.segment_block[i - 1] + self.segment_block[i];
             let mut rhs = mass * v
                 + self.force[i] * dt
                 + damping(self, i, &v, &self.vel[i + 1])
@@ -408,10 +402,10 @@ impl Cable {
             diagonal[(2, 2)] += dt * dt * seabed_stiffness * smooth_penetration_slope(penetration);
             if i + 1 == n {
                 // The top's velocity over the sub-step is known: its column goes to the right.
-                rhs += block(self, i) * self.vel[n];
+                rhs += self.segment_block[i] * self.vel[n];
             }
             if i > 1 {
-                let coupling = block(self, i - 1);
+                let coupling = self.segment_block[i - 1];
                 let s = coupling * self.eliminated_inverse[i - 1];
                 diagonal -= s * coupling;
                 rhs += s * self.eliminated_rhs[i - 1];
@@ -423,7 +417,7 @@ impl Cable {
         for i in (1..n).rev() {
             let mut rhs = self.eliminated_rhs[i];
             if i + 1 < n {
-                rhs += block(self, i) * next;
+                rhs += self.segment_block[i] * next;
             }
             next = self.eliminated_inverse[i] * rhs;
             self.vel[i] = next;
