@@ -106,11 +106,12 @@ const _: () = assert!((2 * (NY - 1)).is_power_of_two() && (2 * (NZ - 1)).is_powe
 
 /// Number of the highest spectral line + 1: lines k = 1 … LINES − 1 (f < F_HI).
 const LINES: usize = SAMPLES / 2;
-/// Below this coherence of the nearest nodes the coherence matrix is the identity: under the
-/// f32 storage's resolution (6e-8). Against 1e-16, 1 % of the stored values move by one f32
-/// ulp and the generation takes 27 ms instead of 38 ms (half the lines need no Cholesky
-/// factor).
-const IDENTITY_COHERENCE: f64 = 1e-8;
+/// Below this coherence of the nearest nodes (8 m apart) the coherence matrix is the identity:
+/// lines above 0.068 Hz at 1.6 m/s, where a coherence estimate's own noise is two orders
+/// larger. Against 1e-8 the stored values move by at most 1.3e-6 of the mean speed (their RMS
+/// is 0.058) and the field's statistics (`examples/turbulence_stats.rs`) in no printed digit;
+/// against 1e-16, three quarters of the lines need no Cholesky factor.
+const IDENTITY_COHERENCE: f64 = 1e-4;
 
 /// What a field is generated for. The field is a deterministic function of these values.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
