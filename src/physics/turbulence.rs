@@ -232,8 +232,23 @@ impl TurbulenceField {
         });
         let mut coherence = [0.0; NODES];
 
+        // Two real series per complex inverse FFT: z = x_a + i x_b from A + iB on the lines and
+        // conj(A) + i conj(B) on their mirrors, so each coefficient goes straight into its
+        // pair's spectrum (lines 0 and N/2 stay zero).
+        let series = 3 * NODES;
+        let pairs = series.div_ceil(2);
+        let mut spectra = vec![Complex::new(0.0, 0.0); pairs * SAMPLES];
+        let mut put = |s: usize, k: usize, x: Complex<f64>| {
+            let spectrum = &mut spectra[(s / 2) * SAMPLES..][..SAMPLES];
+            if s % 2 == 0 {
+                spectrum[k] += x;
+                spectrum[SAMPLES - k] += x.conj();
+            } else {
+                spectrum[k] += Complex::new(-x.im, x.re);
+                spectrum[SAMPLES - k] += Complex::new(x.im, x.re);
+            }
+        };
         let mut rng = ChaCha8Rng::seed_from_u64(spec.seed);
-        let mut coef = vec![Complex::new(0.0, 0.0); 3 * NODES * LINES];
         let mut phasor = [[Complex::new(0.0, 0.0); NODES]; 3];
         let mut coh = SMatrix::<f64, NODES, NODES>::identity();
         let unit = UnitPhasors::new();
@@ -249,7 +264,7 @@ impl TurbulenceField {
             if (-decay * SPACING).exp() < IDENTITY_COHERENCE {
                 for (c, row) in phasor.iter().enumerate() {
                     for (j, z) in row.iter().enumerate() {
-                        coef[(j * 3 + c) * LINES + k] = z * amp;
+                        put(j * 3 + c, k, z * amp);
                     }
                 }
                 continue;
@@ -272,19 +287,14 @@ impl TurbulenceField {
                     for (m, z) in row.iter().enumerate().take(j + 1) {
                         x += z * l[(j, m)];
                     }
-                    coef[(j * 3 + c) * LINES + k] = x * amp;
+                    put(j * 3 + c, k, x * amp);
                 }
             }
         }
 
-        // Two real series per complex inverse FFT: z = x_a + i x_b from A + iB on the lines
-        // and conj(A) + i conj(B) on their mirrors.
         let fft = FftPlannerScalar::<f64>::new().plan_fft_inverse(SAMPLES);
-        let mut buf = vec![Complex::new(0.0, 0.0); SAMPLES];
         let mut scratch = vec![Complex::new(0.0, 0.0); fft.get_inplace_scratch_len()];
-        let series = 3 * NODES;
         let mut data = vec![0f32; series * SAMPLES];
-        let zero = [Complex::new(0.0, 0.0); LINES];
         let scale = |ss: f64| {
             if ss > 0.0 {
                 sigma / (ss / SAMPLES as f64).sqrt()
@@ -292,34 +302,20 @@ impl TurbulenceField {
                 0.0
             }
         };
-        for a in (0..series).step_by(2) {
-            let b = a + 1;
-            let xa = &coef[a * LINES..(a + 1) * LINES];
-            let xb = if b < series {
-                &coef[b * LINES..(b + 1) * LINES]
-            } else {
-                &zero[..]
-            };
-            // Every line but k = 0 and the Nyquist line, both zero, is written.
-            buf[0] = Complex::new(0.0, 0.0);
-            buf[LINES] = Complex::new(0.0, 0.0);
-            for k in 1..LINES {
-                let (p, q) = (xa[k], xb[k]);
-                buf[k] = Complex::new(p.re - q.im, p.im + q.re);
-                buf[SAMPLES - k] = Complex::new(p.re + q.im, q.re - p.im);
-            }
-            fft.process_with_scratch(&mut buf, &mut scratch);
+        for (p, buf) in spectra.chunks_exact_mut(SAMPLES).enumerate() {
+            let (a, b) = (2 * p, 2 * p + 1);
+            fft.process_with_scratch(buf, &mut scratch);
             // Each series to exactly σ over the record (its mean is zero: no line k = 0).
             let (ssa, ssb) = buf.iter().fold((0.0, 0.0), |(sa, sb), z| {
                 (sa + z.re * z.re, sb + z.im * z.im)
             });
             let (ga, gb) = (scale(ssa), scale(ssb));
             let (da, rest) = data[a * SAMPLES..].split_at_mut(SAMPLES);
-            for (d, z) in da.iter_mut().zip(&buf) {
+            for (d, z) in da.iter_mut().zip(buf.iter()) {
                 *d = (z.re * ga) as f32;
             }
             if b < series {
-                for (d, z) in rest[..SAMPLES].iter_mut().zip(&buf) {
+                for (d, z) in rest[..SAMPLES].iter_mut().zip(buf.iter()) {
                     *d = (z.im * gb) as f32;
                 }
             }
