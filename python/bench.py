@@ -16,6 +16,11 @@ What each figure includes:
   fmi2GetReal, so the first case measures FMPy's recorder as much as the model.
 The real-time factor of the run is 1200 s over start + stepping (load excluded); the stepping
 factor leaves the start out too. Repeated, since the machine is shared: best and median.
+
+The turbulence field's share of the run is measured in the same process: the initialization
+(fmi2EnterInitializationMode + fmi2ExitInitializationMode) at TI 10 % less the same at TI 0
+(the same static equilibrium, no field), best of 7 each, over the median run with the paper's
+three outputs recorded.
 """
 
 import argparse
@@ -73,6 +78,23 @@ def run(unzipdir, model_description, output):
     return instantiate, first[0] - begin, end - first[0]
 
 
+def initialization(unzipdir, model_description, intensity):
+    """Wall time of fmi2EnterInitializationMode + fmi2ExitInitializationMode at `intensity`."""
+    refs = {v.name: v.valueReference for v in model_description.modelVariables}
+    fmu = instantiate_fmu(unzipdir, model_description, "CoSimulation")
+    fmu.setupExperiment(startTime=0.0)
+    integers = ["blade_elements", "cable_segments"]
+    fmu.setInteger([refs[n] for n in integers], [START_VALUES[n] for n in integers])
+    fmu.setReal([refs["turbulence_intensity"]], [intensity])
+    clock = time.perf_counter()
+    fmu.enterInitializationMode()
+    fmu.exitInitializationMode()
+    elapsed = time.perf_counter() - clock
+    fmu.terminate()
+    fmu.freeInstance()
+    return elapsed
+
+
 def main():
     args = parse_args()
     clock = time.perf_counter()
@@ -95,6 +117,7 @@ def main():
         ("depth, pitch, power", ["depth", "pitch", "power"]),
         ("power only", ["power"]),
     ]
+    medians = {}
     for label, output in cases:
         print(header)
         runs = [run(unzipdir, model_description, output) for _ in range(args.repeats)]
@@ -105,12 +128,22 @@ def main():
                 f"{(STOP_TIME - OUTPUT_INTERVAL) / stepping:>15.0f}×"
             )
         totals = sorted(start + stepping for _, start, stepping in runs)
+        medians[label] = statistics.median(totals)
         stepping = sorted(s for _, _, s in runs)
         print(
             f"{label:>18}: real-time factor best {STOP_TIME / totals[0]:.0f}×, median "
             f"{STOP_TIME / statistics.median(totals):.0f}× (start + stepping, load excluded); "
             f"stepping only best {(STOP_TIME - OUTPUT_INTERVAL) / stepping[0]:.0f}×"
         )
+
+    init = {ti: min(initialization(unzipdir, model_description, ti) for _ in range(7)) for ti in (0.1, 0.0)}
+    field = init[0.1] - init[0.0]
+    print(
+        f"initialization, best of 7: TI 10 % {init[0.1] * 1e3:.1f} ms, TI 0 {init[0.0] * 1e3:.1f} ms; "
+        f"the field's generation {field * 1e3:.1f} ms = {field / medians['depth, pitch, power'] * 100:.1f} % "
+        f"of the median run with depth, pitch, power recorded, "
+        f"{field / medians[cases[0][0]] * 100:.1f} % of the one with all outputs"
+    )
 
 
 if __name__ == "__main__":

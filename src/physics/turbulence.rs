@@ -30,9 +30,9 @@
 //! S_jk = Coh_jk·S(f). Per line one real Cholesky factor L of the coherence matrix (nalgebra;
 //! if the factorisation fails, 1e-12, 1e-10, … is added to the diagonal until it succeeds) serves
 //! all three components, each with its own independent phases: the Fourier coefficient of node
-//! j is X_j(f_k) = √(S_k·Δf/2)·Σ_{m≤j} L_jm·e^{iφ_m}, and the series is the inverse FFT
-//! (rustfft, its scalar planner, so that every machine runs the same plan) of those lines
-//! and their conjugates. Where the coherence of the nearest nodes (8 m apart) is below 1e-16
+//! j is X_j(f_k) = √(S_k·Δf/2)·Σ_{m≤j} L_jm·e^{iφ_m}, held in f32 until the transform, and
+//! the series is the inverse FFT (rustfft, its scalar planner, so that every machine runs the
+//! same plan) of those lines and their conjugates. Where the coherence of the nearest nodes (8 m apart) is below 1e-16
 //! (f > 0.27 Hz at 1.6 m/s) the matrix is the identity to f64 precision and is taken as
 //! such (at 1.6 m/s that spares 86 % of the 7199 factorisations).
 //!
@@ -232,21 +232,22 @@ impl TurbulenceField {
         });
         let mut coherence = [0.0; NODES];
 
-        // Two real series per complex inverse FFT: z = x_a + i x_b from A + iB on the lines and
-        // conj(A) + i conj(B) on their mirrors, so each coefficient goes straight into its
-        // pair's spectrum (lines 0 and N/2 stay zero).
+        // Series s's coefficients X_s(k), k = 1 … LINES − 1, are kept as f32 pairs in its own
+        // stretch of the output, `data[s·SAMPLES..]` (SAMPLES values hold LINES − 1 complex
+        // ones), until its FFT replaces them by the series: no second 16 MB array, whose first
+        // touch by the OS cost more than the FFTs' arithmetic. f32 rounds a coefficient by
+        // 6e-8 of itself, below the rounding of the stored f32 series. Its energy Σ|X_k|²
+        // is summed on the way: by Parseval the series' sum of squares over the record is
+        // 2·N·Σ|X_k|², which sets its scale without another pass.
         let series = 3 * NODES;
-        let pairs = series.div_ceil(2);
-        let mut spectra = vec![Complex::new(0.0, 0.0); pairs * SAMPLES];
+        let mut data = vec![0f32; series * SAMPLES];
+        let mut energy = [0.0; 3 * NODES];
         let mut put = |s: usize, k: usize, x: Complex<f64>| {
-            let spectrum = &mut spectra[(s / 2) * SAMPLES..][..SAMPLES];
-            if s % 2 == 0 {
-                spectrum[k] += x;
-                spectrum[SAMPLES - k] += x.conj();
-            } else {
-                spectrum[k] += Complex::new(-x.im, x.re);
-                spectrum[SAMPLES - k] += Complex::new(x.im, x.re);
-            }
+            let (re, im) = (x.re as f32, x.im as f32);
+            let at = s * SAMPLES + 2 * (k - 1);
+            data[at] = re;
+            data[at + 1] = im;
+            energy[s] += (re as f64).powi(2) + (im as f64).powi(2);
         };
         let mut rng = ChaCha8Rng::seed_from_u64(spec.seed);
         let mut phasor = [[Complex::new(0.0, 0.0); NODES]; 3];
@@ -292,24 +293,37 @@ impl TurbulenceField {
             }
         }
 
+        // Two real series per complex inverse FFT: z = x_a + i x_b from A + iB on the lines and
+        // conj(A) + i conj(B) on their mirrors (lines 0 and N/2 zero).
         let fft = FftPlannerScalar::<f64>::new().plan_fft_inverse(SAMPLES);
         let mut scratch = vec![Complex::new(0.0, 0.0); fft.get_inplace_scratch_len()];
-        let mut data = vec![0f32; series * SAMPLES];
-        let scale = |ss: f64| {
-            if ss > 0.0 {
-                sigma / (ss / SAMPLES as f64).sqrt()
+        let mut buf = vec![Complex::new(0.0, 0.0); SAMPLES];
+        // Each series to exactly σ over the record (its mean is zero: no line k = 0).
+        let scale = |e: f64| {
+            if e > 0.0 {
+                sigma / (2.0 * e).sqrt()
             } else {
                 0.0
             }
         };
-        for (p, buf) in spectra.chunks_exact_mut(SAMPLES).enumerate() {
+        for p in 0..series.div_ceil(2) {
             let (a, b) = (2 * p, 2 * p + 1);
-            fft.process_with_scratch(buf, &mut scratch);
-            // Each series to exactly σ over the record (its mean is zero: no line k = 0).
-            let (ssa, ssb) = buf.iter().fold((0.0, 0.0), |(sa, sb), z| {
-                (sa + z.re * z.re, sb + z.im * z.im)
-            });
-            let (ga, gb) = (scale(ssa), scale(ssb));
+            let coefficients = |s: usize| {
+                let stretch = data.get(s * SAMPLES..(s + 1) * SAMPLES).unwrap_or(&[]);
+                stretch
+                    .chunks_exact(2)
+                    .map(|x| Complex::new(x[0] as f64, x[1] as f64))
+            };
+            let b_lines = coefficients(b).chain(std::iter::repeat(Complex::new(0.0, 0.0)));
+            for ((k, x), y) in (1..LINES).zip(coefficients(a)).zip(b_lines) {
+                buf[k] = Complex::new(x.re - y.im, x.im + y.re);
+                buf[SAMPLES - k] = Complex::new(x.re + y.im, y.re - x.im);
+            }
+            buf[0] = Complex::new(0.0, 0.0);
+            buf[LINES] = Complex::new(0.0, 0.0);
+            fft.process_with_scratch(&mut buf, &mut scratch);
+            let ga = scale(energy[a]);
+            let gb = energy.get(b).map_or(0.0, |&e| scale(e));
             let (da, rest) = data[a * SAMPLES..].split_at_mut(SAMPLES);
             for (d, z) in da.iter_mut().zip(buf.iter()) {
                 *d = (z.re * ga) as f32;
