@@ -69,6 +69,25 @@ pub const CABLE_SEGMENTS: std::ops::RangeInclusive<usize> = 4..=200;
 /// Allowed range of `blade_elements`.
 pub const BLADE_ELEMENTS: std::ops::RangeInclusive<usize> = 5..=40;
 
+/// Flow speed × sub-step below which the rotors' spin stays stable under their held loads [m].
+/// The hydrodynamic torque is held over a sub-step, so the spin is integrated explicitly
+/// against it, and its rate of decay, ∂Q/∂ω over the inertia, grows with the flow speed.
+/// CALIBRATED: with the default rotor and 50/50 fills, a sub-step of dt at a steady speed U
+/// stayed stable over 200 s for U·dt up to 0.50 m and diverged, the spin flipping sign every
+/// step, from 0.54 m (U = 5, 5.5, 6, 8, 10 m/s; dt 0.05–0.1 s); 0.35 m keeps a 1.5× margin.
+/// At the default 1.6 m/s and TI 10 % it allows 0.19 s, so the default 0.1 s is untouched.
+pub const HELD_LOAD_REACH: f64 = 0.35;
+
+/// Bounds past which the motion counts as diverged ([`Simulation::advance`]). Body speed: this
+/// many times the fastest water it meets (at least 10 m/s); the unmoored body drifts with the
+/// current at its speed, and no case of `tests/physical_limits.rs` moves it faster than that.
+const DIVERGED_SPEEDS: f64 = 10.0;
+/// Body rotation rate [rad/s]: a turn in 0.6 s, for a body whose free pitch period is 36 s.
+const DIVERGED_BODY_RATE: f64 = 10.0;
+/// Rotor tip-speed ratio: the rotor balance searches up to 40; a free-wheeling rotor (no
+/// generator torque) settles near its zero-torque ratio, well below.
+const DIVERGED_TIP_SPEED_RATIO: f64 = 40.0;
+
 /// Rotor hubs, body frame [m]: on the nacelle axes at the outer ends of the wing (seed §2.1),
 /// rotor 1 starboard, rotor 2 port, one metre ahead of the 4 m nacelles' front faces.
 /// The seed gives no vertical position: see `HUB_DEPTH`.
@@ -79,10 +98,11 @@ pub const HUBS: [Vector3<f64>; 2] = [
 /// Depth of the rotor axes below the body origin [m]. CALIBRATED: the seed gives no vertical
 /// position for the rotors (its Fig. 1 is not to scale). The thrust line's depth against the
 /// cable's pull at the CAP (2 m below) sets the pitch trim: on the tank axis (0 m) the body
-/// trims 15–20° nose up at 50/50 and 1.6 m/s, at the CAP's depth 23° nose down. 1.28 m puts
-/// the static equilibrium of that case level (pitch −0.05°), as the seed's Table 3 has it
-/// (0°). The nacelles' hull strips stay on the tank axis, where Table 1's inertia puts them;
-/// the shafts sit 1.28 m low inside the 6 m generator rings. See docs/validation.md.
+/// trims 15–20° nose up at 50/50 and 1.6 m/s on the bare hull, at the CAP's depth 23° nose
+/// down, at 1.28 m level; with the trim volume, 0.57 m puts the static equilibrium of that
+/// case level (pitch +0.05°), as the seed's Table 3 has it (0°). The nacelles' hull strips
+/// stay on the tank axis, where Table 1's inertia puts them; the shafts sit 0.57 m low inside
+/// the 6 m generator rings. See docs/validation.md.
 pub const HUB_DEPTH: f64 = 0.57;
 
 /// Held constant over each communication step.
@@ -497,6 +517,15 @@ impl Simulation {
         }
     }
 
+    /// The longest sub-step: `solver_step`, shortened in fast flow to keep the rotors' spin
+    /// stable under their held loads (see [`HELD_LOAD_REACH`]). The flow is its mean at the
+    /// body's depth raised by three standard deviations of the turbulence's u-component.
+    fn substep_limit(&self) -> f64 {
+        let sigma_u = self.parameters.turbulence_intensity / 3f64.sqrt();
+        let speed = self.flow.mean_speed(self.state[2]) * (1.0 + 3.0 * sigma_u);
+        self.parameters.solver_step.min(HELD_LOAD_REACH / speed)
+    }
+
     /// Integrates over `h` in equal sub-steps no longer than `solver_step`, ending exactly at
     /// t + h. Each sub-step advances the body by RK4 with the cable's free nodes carried along
     /// their velocities, then the cable (sub-cycled) with its top moving along the attachment
@@ -505,9 +534,7 @@ impl Simulation {
     /// the rotors' loads are evaluated for the next step and the outputs. A non-finite state is
     /// an error after which the simulation cannot go on.
     pub fn advance(&mut self, h: f64) -> Result<(), String> {
-        let n = (h / self.parameters.solver_step * (1.0 - 1e-12))
-            .ceil()
-            .max(1.0);
+        let n = (h / self.substep_limit() * (1.0 - 1e-12)).ceil().max(1.0);
         let dt = h / n;
         for i in 0..n as usize {
             let t = self.time + i as f64 * dt;
@@ -575,6 +602,7 @@ impl Simulation {
             self.rotor_loads_now = Some(self.rotor_loads(end, &body));
         }
         let finite = self.state.iter().all(|v| v.is_finite())
+            && self.rotors.iter().all(|r| r.spin().speed.is_finite())
             && self
                 .cable
                 .nodes()
@@ -582,11 +610,13 @@ impl Simulation {
                 .all(|p| p.iter().all(|v| v.is_finite()));
         if !finite {
             return Err(format!(
-                "the state became non-finite between t = {} s and t = {} s",
+                "the state became non-finite between t = {} s and t = {} s (solver sub-step {:.4} s)",
                 self.time,
-                self.time + h
+                self.time + h,
+                h / n
             ));
         }
+        self.check_bounded(self.time + h, h / n)?;
         let lowest = self.lowest_point();
         if lowest > self.parameters.seabed_depth {
             return Err(format!(
@@ -597,6 +627,48 @@ impl Simulation {
             ));
         }
         self.time += h;
+        Ok(())
+    }
+
+    /// Motion far beyond anything the flow, the buoyancy or the rotors can drive is a diverged
+    /// solution, not physics: stopped here, with what diverged, before it reads as a position.
+    fn check_bounded(&self, t: f64, dt: f64) -> Result<(), String> {
+        let body = self.body();
+        // The fastest water the body meets, or the largest flow_speed the interface takes.
+        let flow = self.flow.mean_speed(body.position.z).max(10.0);
+        let limits = [
+            (
+                "body speed",
+                body.velocity.norm(),
+                DIVERGED_SPEEDS * flow,
+                "m/s",
+            ),
+            (
+                "body rotation rate",
+                body.rate.norm(),
+                DIVERGED_BODY_RATE,
+                "rad/s",
+            ),
+            (
+                "rotor 1 speed",
+                self.rotors[0].spin().speed.abs(),
+                DIVERGED_TIP_SPEED_RATIO * flow / TIP_RADIUS,
+                "rad/s",
+            ),
+            (
+                "rotor 2 speed",
+                self.rotors[1].spin().speed.abs(),
+                DIVERGED_TIP_SPEED_RATIO * flow / TIP_RADIUS,
+                "rad/s",
+            ),
+        ];
+        for (what, value, limit, unit) in limits {
+            if value > limit {
+                return Err(format!(
+                    "the solution diverged by t = {t} s: the {what} reached {value:.3e} {unit}, beyond the {limit:.3e} {unit} no flow of at most {flow} m/s can drive; the solver sub-step was {dt:.4} s, try a shorter solver_step"
+                ));
+            }
+        }
         Ok(())
     }
 
