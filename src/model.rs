@@ -77,6 +77,10 @@ pub const BLADE_ELEMENTS: std::ops::RangeInclusive<usize> = 5..=40;
 /// step, from 0.54 m (U = 5, 5.5, 6, 8, 10 m/s; dt 0.05–0.1 s); 0.35 m keeps a 1.5× margin.
 /// At the default 1.6 m/s and TI 10 % it allows 0.19 s, so the default 0.1 s is untouched.
 pub const HELD_LOAD_REACH: f64 = 0.35;
+/// The shortest sub-step [s], `solver_step`'s declared minimum: the accepted ranges of flow
+/// speed, shear and turbulence never ask for less (510 m/s at TI 1 gives 0.25 ms); only a corrupt state
+/// could, and it would stall the step.
+const MIN_SUBSTEP: f64 = 1e-5;
 
 /// Bounds past which the motion counts as diverged ([`Simulation::advance`]). Body speed: this
 /// many times the fastest water it meets (at least 10 m/s); the unmoored body drifts with the
@@ -534,7 +538,14 @@ impl Simulation {
     /// the rotors' loads are evaluated for the next step and the outputs. A non-finite state is
     /// an error after which the simulation cannot go on.
     pub fn advance(&mut self, h: f64) -> Result<(), String> {
-        let n = (h / self.substep_limit() * (1.0 - 1e-12)).ceil().max(1.0);
+        let limit = self.substep_limit();
+        if !(limit >= MIN_SUBSTEP) {
+            return Err(format!(
+                "a sub-step of {limit:.3e} s (the flow the body meets is {:.3e} m/s) is below the {MIN_SUBSTEP} s of the shortest solver_step",
+                self.flow.mean_speed(self.state[2])
+            ));
+        }
+        let n = (h / limit * (1.0 - 1e-12)).ceil().max(1.0);
         let dt = h / n;
         for i in 0..n as usize {
             let t = self.time + i as f64 * dt;

@@ -1,8 +1,14 @@
 //! No heap allocation inside the step loop: a counting global allocator watches
-//! `Simulation::advance` after the start (which may allocate: tables, the cable, the field).
+//! `Simulation::advance` after the start (which may allocate: tables, the cable, the field),
+//! and the master's loop through the C API, fmi2DoStep and fmi2GetReal of every Real output.
 //! One test in this binary, so no other test thread allocates meanwhile.
 
+mod capi;
+
+use dual_rotor_oct::fmi::exports::{fmi2DoStep, fmi2FreeInstance, fmi2GetReal};
+use dual_rotor_oct::fmi::types::FMI2_TRUE;
 use dual_rotor_oct::fmi::values::Values;
+use dual_rotor_oct::fmi::variables::{Causality, VarType};
 use dual_rotor_oct::model::Simulation;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -53,4 +59,24 @@ fn stepping_allocates_nothing() {
             "TI {turbulence}, control {control}: {during} allocations in 30 s of stepping"
         );
     }
+    let inst = capi::instantiate("allocation");
+    capi::start(inst);
+    let outputs = capi::vrs_where(|ty, c| ty == VarType::Real && c == Causality::Output);
+    let mut values = vec![0.0; outputs.len()];
+    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    let mut t = 0.1;
+    for _ in 0..30 {
+        unsafe {
+            capi::ok(fmi2DoStep(inst, t, 1.0, FMI2_TRUE));
+            let n = outputs.len();
+            capi::ok(fmi2GetReal(inst, outputs.as_ptr(), n, values.as_mut_ptr()));
+        }
+        t += 1.0;
+    }
+    let during = ALLOCATIONS.load(Ordering::Relaxed) - before;
+    assert_eq!(
+        during, 0,
+        "{during} allocations in 30 steps through the C API"
+    );
+    unsafe { fmi2FreeInstance(inst) };
 }

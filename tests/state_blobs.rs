@@ -1,6 +1,8 @@
 //! DeSerializeFMUstate's reader against 100 000 damaged blobs: random bytes, truncations, bit
 //! flips, version skew and trailing bytes of a real turbulent state. None may panic; only the
-//! undamaged blob may be accepted. A fixed seed makes the corpus the same on every run.
+//! undamaged blob may be accepted. Then 10 000 blobs damaged in their payload and resealed with
+//! a matching digest, which reach the decoder and the state checks: none may panic there or in
+//! the step after it. Fixed seeds make the corpus the same on every run.
 
 use dual_rotor_oct::fmi::snapshot::Core;
 use dual_rotor_oct::model::Simulation;
@@ -70,4 +72,66 @@ fn damaged_blobs_are_refused_without_a_panic() {
         counts[kind] += 1;
     }
     eprintln!("refused: {counts:?} (random, truncated, bit-flipped, version, trailing)");
+}
+
+/// A blob whose digest matches its damaged contents, as a forger or a bug before the digest
+/// would make it: only the payload's decoder and its checks stand between it and the model.
+fn reseal(mut b: Vec<u8>) -> Vec<u8> {
+    use sha2::{Digest, Sha256};
+    let n = b.len() - 32;
+    let d = Sha256::digest(&b[..n]);
+    b[n..].copy_from_slice(&d);
+    b
+}
+
+#[test]
+fn resealed_payload_damage_never_panics_in_the_reader_or_the_next_step() {
+    const CASES: usize = 10_000;
+    // Laminar, so that an accepted blob does not regenerate a turbulence field (20 ms) each time.
+    let mut core = Core::new();
+    let (mut sim, _) =
+        Simulation::new(core.values.parameters(), core.values.inputs(), 0.0).unwrap();
+    sim.advance(5.0).unwrap();
+    core.simulation = Some(sim);
+    let blob = core.serialize().unwrap();
+    let payload_start = 8 + 4 + 4 + dual_rotor_oct::fmi::variables::GUID.len() + 8;
+    let payload_end = blob.len() - 32;
+    let mut rng = ChaCha8Rng::seed_from_u64(2027);
+    let below = |n: usize, rng: &mut ChaCha8Rng| (rng.next_u64() % n as u64) as usize;
+    let (mut refused, mut accepted, mut step_errors) = (0usize, 0usize, 0usize);
+    for case in 0..CASES {
+        let mut b = blob.clone();
+        for _ in 0..1 + below(8, &mut rng) {
+            let i = payload_start + below(payload_end - payload_start, &mut rng);
+            if case % 2 == 0 {
+                b[i] ^= 1 << below(8, &mut rng);
+            } else {
+                b[i] = rng.next_u64() as u8;
+            }
+        }
+        let b = reseal(b);
+        let read = std::panic::catch_unwind(|| Core::deserialize(&b));
+        let core = match read {
+            Err(_) => panic!("case {case}: the reader panicked"),
+            Ok(Err(_)) => {
+                refused += 1;
+                continue;
+            }
+            Ok(Ok(core)) => core,
+        };
+        accepted += 1;
+        // A decoded state may hold any values: the next step may refuse it, never panic.
+        if let Some(mut sim) = core.simulation {
+            let stepped = std::panic::catch_unwind(move || sim.advance(0.1).is_ok());
+            match stepped {
+                Err(_) => panic!("case {case}: the step after a resealed blob panicked"),
+                Ok(false) => step_errors += 1,
+                Ok(true) => {}
+            }
+        }
+    }
+    eprintln!(
+        "resealed payload damage: {refused} refused by the reader, {accepted} decoded ({step_errors} of them refused by the next step)"
+    );
+    assert!(refused > 0 && refused + accepted == CASES);
 }

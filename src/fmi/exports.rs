@@ -81,11 +81,24 @@ unsafe fn slice_mut<'a, T>(p: *mut T, n: size_t, what: &str) -> Result<&'a mut [
     }
 }
 
-unsafe fn text<'a>(s: Fmi2String) -> Option<&'a str> {
+/// A C string as UTF-8, or what is wrong with it, for "<argument> <reason>" messages.
+unsafe fn text<'a>(s: Fmi2String) -> Result<&'a str, &'static str> {
     if s.is_null() {
-        None
+        Err("is a null pointer")
     } else {
-        CStr::from_ptr(s).to_str().ok()
+        CStr::from_ptr(s).to_str().map_err(|_| "is not UTF-8")
+    }
+}
+
+/// At most this many characters of a string the importer passed are repeated in a message:
+/// enough to recognise it, while a 100 kB argument does not make a 100 kB log line.
+const ECHO_CHARS: usize = 80;
+
+/// `s` quoted for a message, cut after ECHO_CHARS characters with its full length noted.
+fn echo(s: &str) -> String {
+    match s.char_indices().nth(ECHO_CHARS) {
+        None => format!("{s:?}"),
+        Some((cut, _)) => format!("{:?}... ({} bytes)", &s[..cut], s.len()),
     }
 }
 
@@ -113,39 +126,49 @@ pub unsafe extern "C" fn fmi2Instantiate(
         if functions.is_null() || (*functions).logger.is_none() {
             return ptr::null_mut();
         }
-        let name = text(instance_name).unwrap_or("");
-        let logger = Logger::new(*functions, name, logging_on != FMI2_FALSE);
+        let name = text(instance_name);
+        // Even a refusal is logged under a name: a name that is not UTF-8 as far as it can
+        // be read, so that the importer can still tell which of its instances failed.
+        let shown = match name {
+            Ok(n) => n.into(),
+            Err(_) if instance_name.is_null() => "".into(),
+            Err(_) => CStr::from_ptr(instance_name).to_string_lossy(),
+        };
+        let logger = Logger::new(*functions, &shown, logging_on != FMI2_FALSE);
         let refuse = |why: String| {
             logger.status(Status::Error, &format!("fmi2Instantiate: {why}"));
             ptr::null_mut()
         };
-        if name.is_empty() {
-            return refuse("instanceName must be a non-empty string".into());
+        match name {
+            Ok("") => return refuse("instanceName is empty".into()),
+            Ok(_) => {}
+            Err(why) => return refuse(format!("instanceName {why}")),
         }
         if fmu_type != FMI2_COSIMULATION {
             return refuse("this FMU supports Co-Simulation only, not Model Exchange".into());
         }
         match text(guid) {
-            Some(g) if g == GUID => {}
-            other => {
+            Ok(g) if g == GUID => {}
+            Ok(g) => {
+                let g = echo(g);
                 return refuse(format!(
-                    "GUID {:?} does not match this FMU's {GUID}: the model description and binary differ",
-                    other.unwrap_or("(null)")
-                ))
+                    "GUID {g} does not match this FMU's {GUID}: the model description and binary differ"
+                ));
             }
+            Err(why) => return refuse(format!("GUID {why}")),
         }
-        let resources = text(resource_location).and_then(resource_path);
-        if resources.is_none() {
+        let resources = match text(resource_location) {
+            Ok(uri) => resource_path(uri).ok_or_else(|| echo(uri) + " is not a file URI"),
+            Err(why) => Err(why.to_string()),
+        };
+        if let Err(why) = &resources {
             // The model reads no resource files, so an unusable location is only worth a note.
             logger.status(
                 Status::Warning,
-                &format!(
-                    "fmi2Instantiate: resource location {:?} is not a file URI; not needed",
-                    text(resource_location)
-                ),
+                &format!("fmi2Instantiate: resourceLocation {why}; not needed"),
             );
         }
-        Box::into_raw(Box::new(Instance::new(logger, resources))) as Fmi2Component
+        Box::into_raw(Box::new(Instance::new(logger, resources.ok()))) as Fmi2Component
     });
     result.unwrap_or(ptr::null_mut())
 }
@@ -168,10 +191,14 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
         let on = logging_on != FMI2_FALSE;
         let names = slice(categories, n, "categories")?;
         let mut wanted = Vec::with_capacity(n);
-        for &p in names {
-            let name = text(p).ok_or("a category name is null or not UTF-8")?;
+        // All names are checked before any takes effect: a refused call changes nothing.
+        for (k, &p) in names.iter().enumerate() {
+            let name = text(p).map_err(|why| format!("categories[{k}] {why}"))?;
             if !super::variables::LOG_CATEGORIES.contains(&name) {
-                return Err(format!("unknown log category {name:?}"));
+                return Err(format!(
+                    "categories[{k}] {} is not a log category of this FMU",
+                    echo(name)
+                ));
             }
             wanted.push(name);
         }
@@ -224,7 +251,7 @@ pub unsafe extern "C" fn fmi2Reset(c: Fmi2Component) -> c_int {
     call(c, Call::Reset, |inst| inst.reset())
 }
 
-/// Reads `n` values of type `ty` through an f64 buffer, converting each with `put`.
+/// Reads `n` values of type `ty`, converting each from f64 with `put`.
 unsafe fn get_values<T>(
     c: Fmi2Component,
     which: Call,
@@ -237,12 +264,7 @@ unsafe fn get_values<T>(
     call(c, which, |inst| {
         let vrs = slice(vr, n, "vr[]")?;
         let out = slice_mut(value, n, "value[]")?;
-        for (o, &r) in out.iter_mut().zip(vrs) {
-            let mut x = [0.0];
-            inst.get(ty, &[r], &mut x)?;
-            *o = put(x[0]);
-        }
-        Ok(Status::Ok)
+        inst.get(ty, vrs, out, put)
     })
 }
 
@@ -253,11 +275,7 @@ pub unsafe extern "C" fn fmi2GetReal(
     n: size_t,
     value: *mut Fmi2Real,
 ) -> c_int {
-    call(c, Call::GetReal, |inst| {
-        let vrs = slice(vr, n, "vr[]")?;
-        let out = slice_mut(value, n, "value[]")?;
-        inst.get(VarType::Real, vrs, out)
-    })
+    get_values(c, Call::GetReal, VarType::Real, vr, n, value, |x| x)
 }
 
 #[no_mangle]
@@ -293,12 +311,10 @@ pub unsafe extern "C" fn fmi2GetString(
 ) -> c_int {
     call(c, Call::GetString, |inst| {
         let vrs = slice(vr, n, "vr[]")?;
-        slice_mut(value, n, "value[]")?;
-        // The interface declares no String variable, so any reference is of the wrong type.
-        match vrs.first() {
-            Some(&r) => inst.get(VarType::String, &[r], &mut [0.0]),
-            None => Ok(Status::Ok),
-        }
+        let out = slice_mut(value, n, "value[]")?;
+        // The interface declares no String variable, so `get` refuses any reference as one
+        // of the wrong type before it would write.
+        inst.get(VarType::String, vrs, out, |_| ptr::null())
     })
 }
 
@@ -314,11 +330,8 @@ unsafe fn set_values<T: Copy>(
 ) -> c_int {
     call(c, which, |inst| {
         let vrs = slice(vr, n, "vr[]")?;
-        let values: Vec<f64> = slice(value, n, "value[]")?
-            .iter()
-            .map(|&v| take(v))
-            .collect();
-        inst.set(ty, vrs, &values)
+        let values = slice(value, n, "value[]")?;
+        inst.set(ty, vrs, values, take)
     })
 }
 
@@ -329,11 +342,7 @@ pub unsafe extern "C" fn fmi2SetReal(
     n: size_t,
     value: *const Fmi2Real,
 ) -> c_int {
-    call(c, Call::SetReal, |inst| {
-        let vrs = slice(vr, n, "vr[]")?;
-        let values = slice(value, n, "value[]")?;
-        inst.set(VarType::Real, vrs, values)
-    })
+    set_values(c, Call::SetReal, VarType::Real, vr, n, value, |x| x)
 }
 
 #[no_mangle]
@@ -355,8 +364,9 @@ pub unsafe extern "C" fn fmi2SetBoolean(
     n: size_t,
     value: *const Fmi2Boolean,
 ) -> c_int {
+    // Passed on as given: Instance::set refuses anything but fmi2True (1) and fmi2False (0).
     set_values(c, Call::SetBoolean, VarType::Boolean, vr, n, value, |v| {
-        (v != FMI2_FALSE) as i32 as f64
+        v as f64
     })
 }
 
@@ -371,7 +381,7 @@ pub unsafe extern "C" fn fmi2SetString(
         let vrs = slice(vr, n, "vr[]")?;
         slice(value, n, "value[]")?;
         match vrs.first() {
-            Some(&r) => inst.set(VarType::String, &[r], &[0.0]),
+            Some(&r) => inst.set(VarType::String, &[r], &[0.0], |x: f64| x),
             None => Ok(Status::Ok),
         }
     })

@@ -15,10 +15,29 @@ pub struct Instance {
     pub core: Core,
 }
 
-/// How far a communication point may stray from the instance's time: accumulated rounding of
-/// the importer's time, never a real step.
+/// How far a communication point may stray from the instance's time, or a step's end beyond
+/// stopTime: accumulated rounding of the importer's time, never a real step. (FMPy's master
+/// treats times within a relative 1e-9 as equal, so it may ask for exactly that much more.)
 fn time_tolerance(t: f64) -> f64 {
     1e-9 * t.abs().max(1.0)
+}
+
+/// The longest communication step accepted [s]: one day. The model runs at 2000 to 3000 times
+/// real time (docs/performance.md; 1000 at the least), so a day takes 30 to 45 s of wall time
+/// (90 s at worst), during which the
+/// call cannot be interrupted (fmi2CancelStep needs asynchronous steps). No study of a moored
+/// turbine needs a longer single step; a larger one is a wrong unit or an unset variable in
+/// the master, and would hang it for hours, or for ever at 1e30 s.
+pub const MAX_STEP: f64 = 86_400.0;
+
+/// The fmi2Get call of a type, for the messages `get` logs itself.
+fn getter(ty: VarType) -> Call {
+    match ty {
+        VarType::Real => Call::GetReal,
+        VarType::Integer => Call::GetInteger,
+        VarType::Boolean => Call::GetBoolean,
+        VarType::String => Call::GetString,
+    }
 }
 
 impl Instance {
@@ -31,7 +50,7 @@ impl Instance {
     }
 
     /// The table row of `vr`, if it has type `ty`.
-    fn variable(&self, vr: u32, ty: VarType) -> Result<(usize, &'static VariableInfo), String> {
+    fn variable(vr: u32, ty: VarType) -> Result<(usize, &'static VariableInfo), String> {
         let i = index_of(vr).ok_or_else(|| format!("unknown value reference {vr}"))?;
         let v = &VARIABLES[i];
         if v.ty != ty {
@@ -63,6 +82,13 @@ impl Instance {
     }
 
     fn check_value(v: &VariableInfo, x: f64) -> Result<(), String> {
+        // fmi2Boolean is an int: anything but the two constants is a master's bug, not "true".
+        if v.ty == VarType::Boolean && x != 0.0 && x != 1.0 {
+            return Err(format!(
+                "{} (vr {}): {x} is neither fmi2True (1) nor fmi2False (0)",
+                v.name, v.vr
+            ));
+        }
         if !x.is_finite() {
             return Err(format!(
                 "{} (vr {}): {x} is not a finite number",
@@ -96,11 +122,26 @@ impl Instance {
         Ok(())
     }
 
-    /// Reads variables of type `ty` as f64.
-    pub fn get(&mut self, ty: VarType, vrs: &[u32], out: &mut [f64]) -> Result<Status, String> {
+    /// Reads variables of type `ty`, each converted from its f64 slot by `put`. A reference
+    /// that appears twice is read twice and answered with fmi2Warning: the standard allows
+    /// it, but a master that asks so has probably mixed up its lists. fmi2GetReal runs every
+    /// step, so no heap: one flag per table row on the stack.
+    pub fn get<T>(
+        &mut self,
+        ty: VarType,
+        vrs: &[u32],
+        out: &mut [T],
+        put: impl Fn(f64) -> T,
+    ) -> Result<Status, String> {
         let mut outputs = false;
+        let mut seen = [false; VARIABLES.len()];
+        let mut twice = None;
         for &vr in vrs {
-            outputs |= self.variable(vr, ty)?.1.causality == Causality::Output;
+            let (i, v) = Self::variable(vr, ty)?;
+            outputs |= v.causality == Causality::Output;
+            if std::mem::replace(&mut seen[i], true) && twice.is_none() {
+                twice = Some(v);
+            }
         }
         // Only outputs need the model built: parameters and inputs read back as set, even
         // while another parameter is still invalid.
@@ -108,21 +149,49 @@ impl Instance {
             self.prepare()?;
         }
         for (o, &vr) in out.iter_mut().zip(vrs) {
-            *o = self.core.values.get(self.variable(vr, ty)?.0);
+            *o = put(self.core.values.get(Self::variable(vr, ty)?.0));
         }
-        Ok(Status::Ok)
+        match twice {
+            None => Ok(Status::Ok),
+            Some(v) => {
+                let why = format!(
+                    "value reference {} ({}) appears more than once in vr[]; every place got its value",
+                    v.vr, v.name
+                );
+                self.report(Status::Warning, getter(ty), &why);
+                Ok(Status::Warning)
+            }
+        }
     }
 
-    /// Writes variables of type `ty`; all or none.
-    pub fn set(&mut self, ty: VarType, vrs: &[u32], values: &[f64]) -> Result<Status, String> {
+    /// Writes variables of type `ty`, each converted to its f64 slot by `take`; all or none.
+    pub fn set<T: Copy>(
+        &mut self,
+        ty: VarType,
+        vrs: &[u32],
+        values: &[T],
+        take: impl Fn(T) -> f64,
+    ) -> Result<Status, String> {
+        // Nothing to set leaves a simulation built in initialization mode valid.
+        if vrs.is_empty() {
+            return Ok(Status::Ok);
+        }
+        let mut seen = [false; VARIABLES.len()];
         for (&vr, &x) in vrs.iter().zip(values) {
-            let (_, v) = self.variable(vr, ty)?;
+            let (i, v) = Self::variable(vr, ty)?;
+            // Two values for one variable: whichever won would be a guess.
+            if std::mem::replace(&mut seen[i], true) {
+                return Err(format!(
+                    "value reference {vr} ({}) appears twice in vr[]",
+                    v.name
+                ));
+            }
             self.check_settable(v)?;
-            Self::check_value(v, x)?;
+            Self::check_value(v, take(x))?;
         }
         for (&vr, &x) in vrs.iter().zip(values) {
-            let i = self.variable(vr, ty)?.0;
-            self.core.values.set(i, x);
+            let i = Self::variable(vr, ty)?.0;
+            self.core.values.set(i, take(x));
         }
         match (self.core.state, self.core.simulation.as_mut()) {
             (State::StepComplete, Some(sim)) => {
@@ -135,7 +204,6 @@ impl Instance {
     }
 
     pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Result<Status, String> {
-        self.core.dirty = true;
         if !start.is_finite() {
             return Err(format!("startTime {start} is not finite"));
         }
@@ -148,6 +216,7 @@ impl Instance {
         }
         self.core.start_time = start;
         self.core.stop_time = stop;
+        self.core.dirty = true;
         Ok(Status::Ok)
     }
 
@@ -183,6 +252,11 @@ impl Instance {
                 "communicationStepSize {h} must be positive and finite"
             ));
         }
+        if h > MAX_STEP {
+            return Err(format!(
+                "communicationStepSize {h} s is longer than the {MAX_STEP} s (one day) this FMU takes in one step"
+            ));
+        }
         let sim = self
             .core
             .simulation
@@ -193,6 +267,15 @@ impl Instance {
             return Err(format!(
                 "currentCommunicationPoint {t} does not match the instance time {now}"
             ));
+        }
+        // FMI 2.0 §2.1.6, fmi2SetupExperiment: "if the environment tries to compute past
+        // stopTime the FMU has to return fmi2Status = fmi2Error".
+        if let Some(stop) = self.core.stop_time {
+            if now + h > stop + time_tolerance(stop) {
+                return Err(format!(
+                    "communicationStepSize {h} s from {now} s would pass the stopTime {stop} s set by fmi2SetupExperiment"
+                ));
+            }
         }
         if let Err(e) = sim.advance(h) {
             self.core.state = State::Error;

@@ -1,11 +1,12 @@
 //! What an FMU state holds, and its serialized form: a versioned binary blob
 //! `MAGIC (8) | format version (u32 LE) | GUID length (u32 LE) | GUID | payload length (u64 LE) |
 //! payload (postcard of the Core) | SHA-256 of all that precedes (32)`. Anything else is
-//! refused: the digest catches the flipped bit that would otherwise decode into a wrong state.
+//! refused: the digest catches the flipped bit that would otherwise decode into a wrong state,
+//! and a well-formed blob of a Core that no instance can have saved is refused too.
 
 use super::state::State;
 use super::values::Values;
-use super::variables::GUID;
+use super::variables::{Causality, VarType, GUID, VARIABLES};
 use crate::model::Simulation;
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
@@ -100,11 +101,81 @@ impl Core {
         }
         let mut core: Core =
             postcard::from_bytes(payload).map_err(|e| format!("corrupt FMU state payload: {e}"))?;
+        core.check_consistent()?;
         if let Some(sim) = core.simulation.as_mut() {
             sim.restore_tables()
                 .map_err(|e| format!("corrupt FMU state payload: {e}"))?;
         }
         Ok(core)
+    }
+
+    /// What every Core that fmi2GetFMUstate saves satisfies. A digest is no signature: a
+    /// blob built by other means can hold anything, and restoring such a Core would make
+    /// the instance panic at its next read or step (an index past the values, a step
+    /// without a simulation) or accept no call again (Fatal).
+    fn check_consistent(&self) -> Result<(), String> {
+        if self.values.slots() != VARIABLES.len() {
+            return Err(format!(
+                "FMU state holds {} values, this FMU has {} variables",
+                self.values.slots(),
+                VARIABLES.len()
+            ));
+        }
+        match self.state {
+            State::Fatal | State::StepInProgress => Err(format!(
+                "FMU state in state {:?}, where fmi2GetFMUstate cannot be called",
+                self.state
+            )),
+            State::StepComplete
+            | State::StepFailed
+            | State::StepCanceled
+            | State::Terminated
+            | State::Error
+                if self.simulation.is_none() =>
+            {
+                Err(format!(
+                    "FMU state in state {:?} without a simulation, which initialization builds",
+                    self.state
+                ))
+            }
+            _ => Ok(()),
+        }?;
+        // Every input and parameter within its declared range, and past initialization a
+        // simulation built from exactly those parameters: a `solver_step` of 1e-300 would
+        // stall the next step.
+        for (i, v) in VARIABLES.iter().enumerate() {
+            if !matches!(v.causality, Causality::Input | Causality::Parameter) {
+                continue;
+            }
+            let x = self.values.get(i);
+            let typed = match v.ty {
+                VarType::Integer => x.fract() == 0.0,
+                VarType::Boolean => x == 0.0 || x == 1.0,
+                _ => true,
+            };
+            if !(x.is_finite() && typed && x >= v.min && x <= v.max) {
+                return Err(format!(
+                    "corrupt FMU state payload: {} = {x} is not a value it can take",
+                    v.name
+                ));
+            }
+        }
+        match &self.simulation {
+            Some(_)
+                if self.dirty
+                    && !matches!(self.state, State::Instantiated | State::InitializationMode) =>
+            {
+                Err(format!(
+                    "corrupt FMU state payload: changes pending in state {:?}",
+                    self.state
+                ))
+            }
+            Some(sim) if !self.dirty && *sim.parameters() != self.values.parameters() => Err(
+                "corrupt FMU state payload: the simulation's parameters differ from the variables'"
+                    .into(),
+            ),
+            _ => Ok(()),
+        }
     }
 }
 

@@ -25,6 +25,11 @@ impl Values {
         )
     }
 
+    /// Slots held: one per table row in every Values the FMU makes.
+    pub fn slots(&self) -> usize {
+        self.0.len()
+    }
+
     #[inline]
     pub fn get(&self, slot: usize) -> f64 {
         self.0[slot]
