@@ -5,6 +5,7 @@ use super::logger::{Logger, CATEGORY_EVENTS};
 use super::snapshot::Core;
 use super::state::{Call, State};
 use super::types::Status;
+use super::values::Values;
 use super::variables::{index_of, Causality, VarType, Variability, VariableInfo, VARIABLES};
 use crate::model::Simulation;
 use std::path::PathBuf;
@@ -281,7 +282,16 @@ impl Instance {
             self.core.state = State::Error;
             return Err(e);
         }
-        self.core.values.store_outputs(&sim.outputs());
+        let outputs = sim.outputs();
+        // Checked before they are stored, so that a non-finite value is never read back.
+        if let Some(name) = Values::non_finite_output(&outputs) {
+            self.core.state = State::Error;
+            return Err(format!(
+                "output {name} became non-finite in the step to {} s; the outputs keep their values from the step before",
+                sim.time()
+            ));
+        }
+        self.core.values.store_outputs(&outputs);
         Ok(Status::Ok)
     }
 

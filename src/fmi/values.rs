@@ -72,49 +72,65 @@ impl Values {
     }
 
     pub fn store_outputs(&mut self, o: &Outputs) {
-        self.set(DEPTH, o.depth);
-        self.set(X, o.x);
-        self.set(Y, o.y);
-        self.set(ROLL, o.roll);
-        self.set(PITCH, o.pitch);
-        self.set(YAW, o.yaw);
-        self.set(VELOCITY_X, o.velocity_x);
-        self.set(VELOCITY_Y, o.velocity_y);
-        self.set(DEPTH_RATE, o.depth_rate);
-        self.set(NET_BUOYANCY, o.net_buoyancy);
-        self.set(ROLL_RATE, o.roll_rate);
-        self.set(PITCH_RATE, o.pitch_rate);
-        self.set(YAW_RATE, o.yaw_rate);
-        self.set(FILL_FORE_ACTUAL, o.fill_fore_actual);
-        self.set(FILL_AFT_ACTUAL, o.fill_aft_actual);
-        self.set(CABLE_TENSION_TOP, o.cable_tension_top);
-        self.set(CABLE_TENSION_ANCHOR, o.cable_tension_anchor);
-        self.set(CABLE_ANGLE_TOP, o.cable_angle_top);
-        self.set(ANCHOR_DISTANCE, o.anchor_distance);
-        self.set(CONTROL_COMMAND, o.control_command);
-        self.set(CONTROL_INTEGRAL, o.control_integral);
-        self.set(WING_ANGLE_OF_ATTACK, o.wing.angle_of_attack);
-        self.set(WING_LIFT, o.wing.lift);
-        self.set(WING_DRAG, o.wing.drag);
-        self.set(POWER, o.rotors[0].power + o.rotors[1].power);
-        for (k, r) in o.rotors.iter().enumerate() {
-            self.set(POWER_1 + k, r.power);
-            self.set(THRUST_1 + k, r.thrust);
-            self.set(ROTOR_TORQUE_1 + k, r.aero_torque);
-            self.set(GENERATOR_TORQUE_1 + k, r.generator_torque);
-            self.set(ROTOR_SPEED_1 + k, r.speed);
-            self.set(TIP_SPEED_RATIO_1 + k, r.tip_speed_ratio);
-            self.set(CP_1 + k, r.cp);
-            self.set(CT_1 + k, r.ct);
-            self.set(ROOT_FLAP_MOMENT_1 + k, r.root_flap);
-            self.set(ROOT_EDGE_MOMENT_1 + k, r.root_edge);
-            self.set(HUB_FLOW_SPEED_1 + k, o.hub_flow_speed[k]);
-        }
-        for (k, p) in o.cable_shape.iter().enumerate() {
-            self.set(CABLE_X + k, p.x);
-            self.set(CABLE_Y + k, p.y);
-            self.set(CABLE_DEPTH + k, p.z);
-        }
+        each_output(o, |slot, x| self.set(slot, x));
+    }
+
+    /// The name of the first output of `o` that is not finite, if any.
+    pub fn non_finite_output(o: &Outputs) -> Option<&'static str> {
+        let mut first = None;
+        each_output(o, |slot, x| {
+            if first.is_none() && !x.is_finite() {
+                first = Some(VARIABLES[slot].name);
+            }
+        });
+        first
+    }
+}
+
+/// Calls `put` with the slot and value of every output of `o`.
+fn each_output(o: &Outputs, mut put: impl FnMut(usize, f64)) {
+    put(DEPTH, o.depth);
+    put(X, o.x);
+    put(Y, o.y);
+    put(ROLL, o.roll);
+    put(PITCH, o.pitch);
+    put(YAW, o.yaw);
+    put(VELOCITY_X, o.velocity_x);
+    put(VELOCITY_Y, o.velocity_y);
+    put(DEPTH_RATE, o.depth_rate);
+    put(NET_BUOYANCY, o.net_buoyancy);
+    put(ROLL_RATE, o.roll_rate);
+    put(PITCH_RATE, o.pitch_rate);
+    put(YAW_RATE, o.yaw_rate);
+    put(FILL_FORE_ACTUAL, o.fill_fore_actual);
+    put(FILL_AFT_ACTUAL, o.fill_aft_actual);
+    put(CABLE_TENSION_TOP, o.cable_tension_top);
+    put(CABLE_TENSION_ANCHOR, o.cable_tension_anchor);
+    put(CABLE_ANGLE_TOP, o.cable_angle_top);
+    put(ANCHOR_DISTANCE, o.anchor_distance);
+    put(CONTROL_COMMAND, o.control_command);
+    put(CONTROL_INTEGRAL, o.control_integral);
+    put(WING_ANGLE_OF_ATTACK, o.wing.angle_of_attack);
+    put(WING_LIFT, o.wing.lift);
+    put(WING_DRAG, o.wing.drag);
+    put(POWER, o.rotors[0].power + o.rotors[1].power);
+    for (k, r) in o.rotors.iter().enumerate() {
+        put(POWER_1 + k, r.power);
+        put(THRUST_1 + k, r.thrust);
+        put(ROTOR_TORQUE_1 + k, r.aero_torque);
+        put(GENERATOR_TORQUE_1 + k, r.generator_torque);
+        put(ROTOR_SPEED_1 + k, r.speed);
+        put(TIP_SPEED_RATIO_1 + k, r.tip_speed_ratio);
+        put(CP_1 + k, r.cp);
+        put(CT_1 + k, r.ct);
+        put(ROOT_FLAP_MOMENT_1 + k, r.root_flap);
+        put(ROOT_EDGE_MOMENT_1 + k, r.root_edge);
+        put(HUB_FLOW_SPEED_1 + k, o.hub_flow_speed[k]);
+    }
+    for (k, p) in o.cable_shape.iter().enumerate() {
+        put(CABLE_X + k, p.x);
+        put(CABLE_Y + k, p.y);
+        put(CABLE_DEPTH + k, p.z);
     }
 }
 
@@ -199,3 +215,23 @@ const _: () = {
     assert!(slot(last) == CABLE_X + CABLE_SHAPE_POINTS - 1);
     assert!(index_of(last + 1).is_none());
 };
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::Simulation;
+
+    #[test]
+    fn a_non_finite_output_is_named() {
+        let v = Values::start();
+        let (sim, _) = Simulation::new(v.parameters(), v.inputs(), 0.0).unwrap();
+        let mut o = sim.outputs();
+        assert_eq!(Values::non_finite_output(&o), None);
+        o.rotors[1].cp = f64::NAN;
+        assert_eq!(Values::non_finite_output(&o), Some("cp_2"));
+        o.cable_shape[3].z = f64::INFINITY;
+        assert_eq!(Values::non_finite_output(&o), Some("cp_2"), "the first one");
+        o.rotors[1].cp = 0.4;
+        assert_eq!(Values::non_finite_output(&o), Some("cable_depth_3"));
+    }
+}
