@@ -21,6 +21,7 @@ fn run(speed: f64, fills: (f64, f64)) -> (Outputs, f64) {
         fill_fore: 0.5,
         fill_aft: 0.5,
         depth_ref: 75.0,
+        ..Values::start().inputs()
     };
     let (mut sim, warning) = Simulation::new(parameters(), start, 0.0).unwrap();
     if let Some(w) = warning {
@@ -34,6 +35,7 @@ fn run(speed: f64, fills: (f64, f64)) -> (Outputs, f64) {
                 fill_fore: fills.0,
                 fill_aft: fills.1,
                 depth_ref: 75.0,
+                ..Values::start().inputs()
             });
         }
         sim.advance(1.0).unwrap();

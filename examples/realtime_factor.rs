@@ -25,6 +25,7 @@ fn main() {
         fill_fore: 0.5,
         fill_aft: 0.5,
         depth_ref: 75.0,
+        ..Values::start().inputs()
     };
     println!(
         "whole model (two rotors of 15 elements per blade with dynamic wake, wing, hull, cable),"

@@ -59,6 +59,13 @@ pub struct Parameters {
     pub depth_control: bool,
     pub kp: f64,
     pub ki: f64,
+    /// The internal cable moors the body; off, the input `cable_force` does, and the body
+    /// starts at (`initial_x`, 0, `initial_depth`) without a static solve.
+    pub internal_cable: bool,
+    /// Start x of the body origin with the cable external [m].
+    pub initial_x: f64,
+    /// The generators' torque is the input `generator_torque`, not the K·ω² law.
+    pub external_generator: bool,
 }
 
 /// The cable attachment point on the body, body frame [m] (seed Table 1: CAP = [2.72, 0, 2]).
@@ -118,6 +125,11 @@ pub struct Inputs {
     pub fill_aft: f64,
     /// Depth the controller holds [m].
     pub depth_ref: f64,
+    /// With the cable external: the force of the mooring on the body at the attachment point,
+    /// earth frame [N].
+    pub cable_force: Vector3<f64>,
+    /// With the generators external: each one's torque on its rotor, positive braking [N m].
+    pub generator_torque: [f64; 2],
 }
 
 /// Points along the cable reported as outputs: every tenth of its unstretched length.
@@ -152,6 +164,9 @@ pub struct Outputs {
     pub anchor_distance: f64,
     /// Earth-frame points of the cable at fractions 0, 0.1, …, 1 of its length from the anchor.
     pub cable_shape: [Vector3<f64>; CABLE_SHAPE_POINTS],
+    /// The cable attachment point's position and velocity, earth frame [m, m/s].
+    pub cap: Vector3<f64>,
+    pub cap_velocity: Vector3<f64>,
     pub wing: WingLoads,
     pub rotors: [RotorOutputs; 2],
     /// Undisturbed current speed at each hub [m/s].
@@ -312,16 +327,17 @@ impl Simulation {
         let added_mass = added_mass::hull_added_mass(&geometry);
         let mass = MassProperties::new(&dry, &tank, fills[0], fills[1], &added_mass);
         let anchor = Vector3::new(0.0, 0.0, parameters.seabed_depth);
-        let body = BodyState {
-            position: Vector3::new(
-                crate::equilibrium::first_guess_x(
-                    parameters.cable_length,
-                    parameters.seabed_depth,
-                    parameters.initial_depth,
-                ),
-                0.0,
+        let x = if parameters.internal_cable {
+            crate::equilibrium::first_guess_x(
+                parameters.cable_length,
+                parameters.seabed_depth,
                 parameters.initial_depth,
-            ),
+            )
+        } else {
+            parameters.initial_x
+        };
+        let body = BodyState {
+            position: Vector3::new(x, 0.0, parameters.initial_depth),
             attitude: frames::attitude(0.0, 0.0, 0.0),
             velocity: Vector3::zeros(),
             rate: Vector3::zeros(),
@@ -376,14 +392,22 @@ impl Simulation {
             body_water: Vec::new(),
         };
         sim.body_water = Vec::with_capacity(sim.body_water_points());
-        let warning = if sim.parameters.start_at_equilibrium {
+        // An external mooring's force is known only from the first step: no static solve, the
+        // body starts where it is put, its rotors balanced in the start flow.
+        let warning = if !sim.parameters.internal_cable {
+            sim.set_body(&body);
+            sim.balance_rotors(&body);
+            None
+        } else if sim.parameters.start_at_equilibrium {
             crate::equilibrium::settle(&mut sim, true).err().map(|why| {
                 format!("{why}; starting at initial_depth, level, with the cable in its static shape instead")
             })
         } else {
             None
         };
-        if warning.is_some() || !sim.parameters.start_at_equilibrium {
+        if sim.parameters.internal_cable
+            && (warning.is_some() || !sim.parameters.start_at_equilibrium)
+        {
             sim.set_body(&body);
             crate::equilibrium::settle(&mut sim, false)?;
         }
@@ -591,11 +615,21 @@ impl Simulation {
             normalise_quaternion(&mut x);
             self.state = x;
             if self.options.rotors {
-                for (r, q) in self.rotors.iter_mut().zip(held.aero_torque) {
-                    r.advance_spin(dt, q);
+                let external = self.parameters.external_generator;
+                for ((r, q), g) in self
+                    .rotors
+                    .iter_mut()
+                    .zip(held.aero_torque)
+                    .zip(self.inputs.generator_torque)
+                {
+                    if external {
+                        r.advance_spin_driven(dt, q, g);
+                    } else {
+                        r.advance_spin(dt, q);
+                    }
                 }
             }
-            if self.options.mooring {
+            if self.options.mooring && self.parameters.internal_cable {
                 let top_end = Self::attachment(&BodyState::from_vector(&x)).0;
                 self.cable.advance(dt, &top_start, &top_end, &self.flow, t);
             }
@@ -797,12 +831,28 @@ impl Simulation {
         }
         if self.options.mooring {
             let (top, top_vel) = Self::attachment(s);
-            let cable = self
-                .cable
-                .top_force(&top, &top_vel, cable_ahead, &self.flow, t);
+            let cable = self.cable_force(&top, &top_vel, cable_ahead, t);
             total += Wrench::at(&CABLE_ATTACHMENT, rot.inverse_transform_vector(&cable));
         }
         total
+    }
+
+    /// The mooring's force on the body at the attachment point `top` moving at `top_vel`,
+    /// earth frame: the internal cable's, `cable_ahead` seconds after its free nodes were
+    /// advanced, or the input's.
+    fn cable_force(
+        &self,
+        top: &Vector3<f64>,
+        top_vel: &Vector3<f64>,
+        cable_ahead: f64,
+        t: f64,
+    ) -> Vector3<f64> {
+        if self.parameters.internal_cable {
+            self.cable
+                .top_force(top, top_vel, cable_ahead, &self.flow, t)
+        } else {
+            self.inputs.cable_force
+        }
     }
 
     /// Buoyancy minus weight [N], positive up.
@@ -839,6 +889,7 @@ impl Simulation {
 
         let (roll, pitch, yaw) = frames::euler_angles(&s.attitude);
         let v = s.earth_velocity();
+        let internal = self.parameters.internal_cable;
         Outputs {
             depth: s.position.z,
             x: s.position.x,
@@ -855,17 +906,31 @@ impl Simulation {
             yaw_rate: s.rate.z,
             fill_fore_actual: self.fills[0],
             fill_aft_actual: self.fills[1],
-            cable_tension_top: self
-                .cable
-                .top_force(&top, &top_vel, 0.0, &self.flow, self.time)
-                .norm(),
-            cable_tension_anchor: self.cable.anchor_tension(),
-            cable_angle_top: self.cable.top_angle(),
-            anchor_distance: (s.position.xy() - self.cable.nodes()[0].xy()).norm(),
+            cable_tension_top: self.cable_force(&top, &top_vel, 0.0, self.time).norm(),
+            // Without the internal cable only its top force is known: the shape and the
+            // anchor's tension read 0.
+            cable_tension_anchor: if internal {
+                self.cable.anchor_tension()
+            } else {
+                0.0
+            },
+            cable_angle_top: if internal {
+                self.cable.top_angle()
+            } else {
+                let f = self.inputs.cable_force;
+                f.z.atan2(f.xy().norm())
+            },
+            anchor_distance: s.position.xy().norm(),
             cable_shape: std::array::from_fn(|k| {
-                self.cable
-                    .point_at(k as f64 / (CABLE_SHAPE_POINTS - 1) as f64)
+                if internal {
+                    self.cable
+                        .point_at(k as f64 / (CABLE_SHAPE_POINTS - 1) as f64)
+                } else {
+                    Vector3::zeros()
+                }
             }),
+            cap: top,
+            cap_velocity: top_vel,
             wing: if self.options.wing {
                 self.wing.loads(&motion(&self.flow, self.time, &s))
             } else {
@@ -904,6 +969,7 @@ fn validate(p: &Parameters) -> Result<(), String> {
         p.solver_step,
         p.wake_interval,
         p.initial_depth,
+        p.initial_x,
         p.cable_length,
         p.seabed_depth,
     ];
@@ -953,7 +1019,7 @@ fn validate(p: &Parameters) -> Result<(), String> {
         ));
     }
     let reach = p.seabed_depth - p.initial_depth - CABLE_ATTACHMENT.z;
-    if p.cable_length <= reach {
+    if p.internal_cable && p.cable_length <= reach {
         return Err(format!(
             "cable_length {} m is shorter than the {reach} m from the anchor up to the body at initial_depth",
             p.cable_length

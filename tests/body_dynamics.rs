@@ -42,6 +42,7 @@ fn simulation(fills: (f64, f64), flow: f64, step: f64) -> Simulation {
         fill_fore: fills.0,
         fill_aft: fills.1,
         depth_ref: 75.0,
+        ..Values::start().inputs()
     };
     let (mut sim, _) = Simulation::new(p, i, 0.0).unwrap();
     sim.set_options(Options {

@@ -199,6 +199,7 @@ fn baseline_inputs() -> Inputs {
         fill_fore: 0.5,
         fill_aft: 0.5,
         depth_ref: 75.0,
+        ..Values::start().inputs()
     }
 }
 

@@ -24,7 +24,7 @@ PER_ROTOR = (
     "tip_speed_ratio",
     "thrust",
     "rotor_speed",
-    "generator_torque",
+    "generator_torque_actual",
     "rotor_torque",
 )
 OUTPUTS = ["power"] + [f"{name}_{i}" for name in PER_ROTOR for i in (1, 2)]
@@ -96,5 +96,5 @@ def test_torque_law_holds_the_tip_speed_ratio(final):
 @pytest.mark.parametrize("rotor", (1, 2))
 def test_generator_delivers_its_efficiency_of_the_shaft_power(final, flow, rotor):
     v = final[flow]
-    shaft = v[f"generator_torque_{rotor}"] * v[f"rotor_speed_{rotor}"]
+    shaft = v[f"generator_torque_actual_{rotor}"] * v[f"rotor_speed_{rotor}"]
     assert v[f"power_{rotor}"] == pytest.approx(EFFICIENCY * shaft, rel=1e-9)

@@ -3,6 +3,7 @@
 
 use super::variables::{index_of, slot, vr, Start, VARIABLES};
 use crate::model::{Inputs, Outputs, Parameters, CABLE_SHAPE_POINTS};
+use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 /// Reals as they are; Integers and Booleans stored exactly as f64 (every i32 and 0/1 is exact).
@@ -59,6 +60,9 @@ impl Values {
             depth_control: self.get(DEPTH_CONTROL) != 0.0,
             kp: self.get(KP),
             ki: self.get(KI),
+            internal_cable: self.get(INTERNAL_CABLE) != 0.0,
+            initial_x: self.get(INITIAL_X),
+            external_generator: self.get(GENERATOR_CONTROL) == GENERATOR_CONTROL_EXTERNAL,
         }
     }
 
@@ -68,6 +72,12 @@ impl Values {
             fill_fore: self.get(FILL_FORE),
             fill_aft: self.get(FILL_AFT),
             depth_ref: self.get(DEPTH_REF),
+            cable_force: Vector3::new(
+                self.get(CABLE_FORCE_X),
+                self.get(CABLE_FORCE_Y),
+                self.get(CABLE_FORCE_DOWN),
+            ),
+            generator_torque: [self.get(GENERATOR_TORQUE_1), self.get(GENERATOR_TORQUE_2)],
         }
     }
 
@@ -118,7 +128,7 @@ fn each_output(o: &Outputs, mut put: impl FnMut(usize, f64)) {
         put(POWER_1 + k, r.power);
         put(THRUST_1 + k, r.thrust);
         put(ROTOR_TORQUE_1 + k, r.aero_torque);
-        put(GENERATOR_TORQUE_1 + k, r.generator_torque);
+        put(GENERATOR_TORQUE_ACTUAL_1 + k, r.generator_torque);
         put(ROTOR_SPEED_1 + k, r.speed);
         put(TIP_SPEED_RATIO_1 + k, r.tip_speed_ratio);
         put(CP_1 + k, r.cp);
@@ -127,6 +137,12 @@ fn each_output(o: &Outputs, mut put: impl FnMut(usize, f64)) {
         put(ROOT_EDGE_MOMENT_1 + k, r.root_edge);
         put(HUB_FLOW_SPEED_1 + k, o.hub_flow_speed[k]);
     }
+    put(CAP_X, o.cap.x);
+    put(CAP_Y, o.cap.y);
+    put(CAP_DEPTH, o.cap.z);
+    put(CAP_VX, o.cap_velocity.x);
+    put(CAP_VY, o.cap_velocity.y);
+    put(CAP_VDOWN, o.cap_velocity.z);
     for (k, p) in o.cable_shape.iter().enumerate() {
         put(CABLE_X + k, p.x);
         put(CABLE_Y + k, p.y);
@@ -185,7 +201,23 @@ const POWER: usize = slot(vr::POWER);
 const POWER_1: usize = slot(vr::POWER_1);
 const THRUST_1: usize = slot(vr::THRUST_1);
 const ROTOR_TORQUE_1: usize = slot(vr::ROTOR_TORQUE_1);
+const GENERATOR_TORQUE_ACTUAL_1: usize = slot(vr::GENERATOR_TORQUE_ACTUAL_1);
 const GENERATOR_TORQUE_1: usize = slot(vr::GENERATOR_TORQUE_1);
+const GENERATOR_TORQUE_2: usize = slot(vr::GENERATOR_TORQUE_2);
+const CABLE_FORCE_X: usize = slot(vr::CABLE_FORCE_X);
+const CABLE_FORCE_Y: usize = slot(vr::CABLE_FORCE_Y);
+const CABLE_FORCE_DOWN: usize = slot(vr::CABLE_FORCE_DOWN);
+const INTERNAL_CABLE: usize = slot(vr::INTERNAL_CABLE);
+const INITIAL_X: usize = slot(vr::INITIAL_X);
+const GENERATOR_CONTROL: usize = slot(vr::GENERATOR_CONTROL);
+/// `generator_control`'s value for external torque (variables.toml).
+const GENERATOR_CONTROL_EXTERNAL: f64 = 2.0;
+const CAP_X: usize = slot(vr::CAP_X);
+const CAP_Y: usize = slot(vr::CAP_Y);
+const CAP_DEPTH: usize = slot(vr::CAP_DEPTH);
+const CAP_VX: usize = slot(vr::CAP_VX);
+const CAP_VY: usize = slot(vr::CAP_VY);
+const CAP_VDOWN: usize = slot(vr::CAP_VDOWN);
 const ROTOR_SPEED_1: usize = slot(vr::ROTOR_SPEED_1);
 const TIP_SPEED_RATIO_1: usize = slot(vr::TIP_SPEED_RATIO_1);
 const CP_1: usize = slot(vr::CP_1);
@@ -197,7 +229,7 @@ const _: () = {
     assert!(slot(vr::POWER_2) == POWER_1 + 1);
     assert!(slot(vr::THRUST_2) == THRUST_1 + 1);
     assert!(slot(vr::ROTOR_TORQUE_2) == ROTOR_TORQUE_1 + 1);
-    assert!(slot(vr::GENERATOR_TORQUE_2) == GENERATOR_TORQUE_1 + 1);
+    assert!(slot(vr::GENERATOR_TORQUE_ACTUAL_2) == GENERATOR_TORQUE_ACTUAL_1 + 1);
     assert!(slot(vr::ROTOR_SPEED_2) == ROTOR_SPEED_1 + 1);
     assert!(slot(vr::TIP_SPEED_RATIO_2) == TIP_SPEED_RATIO_1 + 1);
     assert!(slot(vr::CP_2) == CP_1 + 1);

@@ -390,6 +390,15 @@ impl Rotor {
     /// `aero_torque`, held. Over the step the lag relaxes the generator torque towards its law
     /// by the factor e = exp(−α·dt); both are taken at the step's end (implicit), so that
     /// ω' = ω + dt/J·(Q − e·τ − (1 − e)·K·ω'|ω'|): a quadratic in ω', stable for any step.
+    /// Advances the spin over `dt` under `aero_torque` and a generator torque set from outside
+    /// (positive braking, in the rotor's own sense), which the generator then reports.
+    pub fn advance_spin_driven(&mut self, dt: f64, aero_torque: f64, generator_torque: f64) {
+        let next = self.speed + dt * (aero_torque - generator_torque) / ROTOR_INERTIA;
+        self.azimuth = (self.azimuth + 0.5 * dt * (self.speed + next)).rem_euclid(2.0 * PI);
+        self.generator_torque = generator_torque;
+        self.speed = next;
+    }
+
     pub fn advance_spin(&mut self, dt: f64, aero_torque: f64) {
         let e = (-GENERATOR_LAG_RATE * dt).exp();
         let b = self.speed + dt * (aero_torque - e * self.generator_torque) / ROTOR_INERTIA;
