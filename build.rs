@@ -433,6 +433,7 @@ fn html(t: &Table, guid: &str) -> String {
     s.push_str(
         "</ul>\n<p>All values are SI inside the FMU; display units are for tools only.</p>\n",
     );
+    s.push_str("<p>Coupling the FMU to a mooring model or a generator controller: <a href=\"coupling.html\">coupling.html</a>.</p>\n");
     s.push_str("<h2>Variables</h2>\n<table><tr><th>name</th><th>vr</th><th>type</th><th>causality</th><th>variability</th><th>unit</th><th>display</th><th>start</th><th>min</th><th>max</th><th>description</th></tr>\n");
     let o = |x: &Option<toml::Value>| x.as_ref().map(num).unwrap_or_default();
     for v in &t.variable {

@@ -6,6 +6,9 @@ use std::io::Write;
 use std::path::PathBuf;
 use zip::write::SimpleFileOptions;
 
+/// The hand-written coupling guide, linked from the generated index.html.
+const COUPLING_HTML: &[u8] = include_bytes!("../../documentation/coupling.html");
+
 /// Builds the FMU and returns its path.
 pub fn run() -> Result<PathBuf> {
     exec(cargo().args(["build", "--release", "-p", "dual_rotor_oct", "--lib"]))?;
@@ -16,7 +19,7 @@ pub fn run() -> Result<PathBuf> {
     let dir = target_dir().join("fmu");
     std::fs::create_dir_all(&dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
     let path = dir.join(format!("{MODEL_IDENTIFIER}.fmu"));
-    let entries: [(String, &[u8]); 3] = [
+    let entries: [(String, &[u8]); 4] = [
         (
             "modelDescription.xml".into(),
             MODEL_DESCRIPTION_XML.as_bytes(),
@@ -26,6 +29,7 @@ pub fn run() -> Result<PathBuf> {
             "documentation/index.html".into(),
             DOCUMENTATION_HTML.as_bytes(),
         ),
+        ("documentation/coupling.html".into(), COUPLING_HTML),
     ];
     // Written to a temporary name and renamed, so a reader never sees a half-written FMU; the
     // name is per process because two builds may package at the same time.
