@@ -12,7 +12,7 @@
 //!
 //! The per-module costs are criterion benchmarks of their own: `cargo bench --bench modules`.
 
-use crate::{cargo, exec, root, setup, Result};
+use crate::{cargo, exec, root, section, setup, Result};
 use std::process::Command;
 use std::time::Instant;
 
@@ -42,9 +42,4 @@ pub fn run() -> Result {
     )?;
     eprintln!("xtask: bench took {:.0} s", clock.elapsed().as_secs_f64());
     Ok(())
-}
-
-fn section(title: &str) {
-    // Flushed by println's line buffering before the child process writes.
-    println!("\n== {title}");
 }

@@ -1,4 +1,4 @@
-//! Project tasks: `cargo xtask fmu | setup | demo | test | bench | paper`.
+//! Project tasks: `cargo xtask fmu | setup | demo | test | stress | bench | paper`.
 //!
 //! Everything that a developer or CI runs goes through here, so a fresh machine needs nothing but
 //! `cargo xtask test` (or `cargo xtask demo`).
@@ -8,6 +8,7 @@ mod demo;
 mod fmu;
 mod paper;
 mod setup;
+mod stress;
 mod test;
 
 use std::path::{Path, PathBuf};
@@ -24,6 +25,9 @@ commands:
   demo    setup + fmu, then simulate the default scenario into target/demo/;
           NAME=VALUE arguments set start values (e.g. turbulence_intensity=0.1)
   test    setup + fmu, then cargo test --workspace and pytest python/tests
+  stress  fmu, then 1000 instance cycles of its binary under valgrind (no leak, no invalid
+          access) and a 24-hour soak with turbulence (finite outputs, flat memory);
+          installs valgrind if needed
   bench   real-time factors (Rust and through FMPy, 20 min at TI 10 %), cost curves against
           cable_segments and blade_elements, the turbulence field's share (docs/performance.md)
   paper   setup + fmu, then the seed paper's cases (Table 3, Fig. 3, Fig. 4, slides) through
@@ -36,6 +40,7 @@ fn main() -> ExitCode {
         Some("setup") => setup::run(),
         Some("demo") => demo::run(&args[1..]),
         Some("test") => test::run(),
+        Some("stress") => stress::run(),
         Some("bench") => bench::run(),
         Some("paper") => paper::run(&args[1..]),
         Some("-h" | "--help" | "help") => {
@@ -76,6 +81,12 @@ pub fn cargo() -> Command {
     let mut cmd = Command::new(cargo);
     cmd.current_dir(root());
     cmd
+}
+
+/// A heading between the parts of a task's output.
+pub fn section(title: &str) {
+    // Flushed by println's line buffering before a child process writes.
+    println!("\n== {title}");
 }
 
 /// Runs a command to completion with inherited stdio; a non-zero exit is an error.

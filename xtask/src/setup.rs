@@ -21,7 +21,7 @@ pub fn venv_python() -> PathBuf {
     root().join(".venv/bin/python")
 }
 
-fn ensure_libclang() -> Result {
+pub fn ensure_libclang() -> Result {
     if !bindgen_in_lockfile() {
         return Ok(());
     }
@@ -45,7 +45,7 @@ fn ensure_libclang() -> Result {
         .ok_or_else(|| "libclang-dev was installed but no libclang*.so was found".to_string())
 }
 
-fn apt() -> Command {
+pub fn apt() -> Command {
     let mut cmd = Command::new("apt-get");
     // CI has no stdin: never let debconf ask anything.
     cmd.env("DEBIAN_FRONTEND", "noninteractive");
@@ -59,7 +59,7 @@ fn bindgen_in_lockfile() -> bool {
         .map_or(true, |lock| lock.contains("name = \"bindgen\""))
 }
 
-fn is_root() -> bool {
+pub fn is_root() -> bool {
     Command::new("id")
         .arg("-u")
         .output()
