@@ -413,6 +413,7 @@ impl Simulation {
         }
         let still = sim.start_turbulence()?;
         sim.start_controller();
+        sim.apply_generator_inputs();
         let warning = match (warning, still) {
             (Some(a), Some(b)) => Some(format!("{a}; {b}")),
             (a, b) => a.or(b),
@@ -524,6 +525,28 @@ impl Simulation {
         self.inputs = inputs;
         if self.parameters.pump_rate <= 0.0 {
             self.pump(0.0);
+        }
+        self.apply_generator_inputs();
+    }
+
+    /// With the generators external, their torque is the input from the moment it is set:
+    /// the generator torque, its reaction on the body and the power follow it at once (the
+    /// model description declares them as depending on it).
+    fn apply_generator_inputs(&mut self) {
+        if !self.parameters.external_generator {
+            return;
+        }
+        let torques = self.inputs.generator_torque;
+        if self
+            .rotors
+            .iter()
+            .zip(torques)
+            .any(|(r, g)| r.generator_torque != g)
+        {
+            for (r, g) in self.rotors.iter_mut().zip(torques) {
+                r.generator_torque = g;
+            }
+            self.rotor_loads_now = None;
         }
     }
 

@@ -126,3 +126,22 @@ fn a_generator_that_lets_go_leaves_its_rotor_free_wheeling_at_a_finite_speed() {
         o.rotors[0].aero_torque
     );
 }
+
+#[test]
+fn an_external_generator_torque_shows_in_the_outputs_as_soon_as_it_is_set() {
+    // The model description declares the generator torque and the power as depending directly
+    // on the torque input: a read after a set must see it, from the start on.
+    let mut p = Values::start().parameters();
+    p.external_generator = true;
+    let mut sim = Simulation::new(p, Values::start().inputs(), 0.0).unwrap().0;
+    assert_eq!(sim.outputs().rotors[0].generator_torque, 0.0);
+    assert_eq!(sim.outputs().rotors[0].power, 0.0);
+    let mut inputs = Values::start().inputs();
+    inputs.generator_torque = [123_456.0, 654_321.0];
+    sim.set_inputs(inputs);
+    let o = sim.outputs();
+    assert_eq!(o.rotors.map(|r| r.generator_torque), [123_456.0, 654_321.0]);
+    for r in o.rotors {
+        assert!((r.power - 0.98 * r.generator_torque * r.speed).abs() < 1e-6 * r.power);
+    }
+}

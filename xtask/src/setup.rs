@@ -171,7 +171,7 @@ fn imports_ok(python: &Path) -> bool {
     Command::new(python)
         .args([
             "-c",
-            "import fmpy, numpy, matplotlib, pytest, moorpy, neuralfoil, libcosimpy, moordyn",
+            "import fmpy, numpy, matplotlib, pytest, moorpy, neuralfoil, libcosimpy, moordyn, pythonfmu",
         ])
         .output()
         .map(|out| out.status.success())
