@@ -1,4 +1,4 @@
-//! Project tasks: `cargo xtask fmu | setup | demo | test | stress | bench | paper`.
+//! Project tasks: `cargo xtask fmu | setup | demo | test | stress | bench | paper | sweep`.
 //!
 //! Everything that a developer or CI runs goes through here, so a fresh machine needs nothing but
 //! `cargo xtask test` (or `cargo xtask demo`).
@@ -9,6 +9,7 @@ mod fmu;
 mod paper;
 mod setup;
 mod stress;
+mod sweep;
 mod test;
 
 use std::path::{Path, PathBuf};
@@ -31,7 +32,11 @@ commands:
   bench   real-time factors (Rust and through FMPy, 20 min at TI 10 %), cost curves against
           cable_segments and blade_elements, the turbulence field's share (docs/performance.md)
   paper   setup + fmu, then the seed paper's cases (Table 3, Fig. 3, Fig. 4, slides) through
-          FMPy into target/paper/; rewrites the generated blocks of docs/validation.md";
+          FMPy into target/paper/; rewrites the generated blocks of docs/validation.md
+  sweep   setup + fmu, then python/sweep.py: the Cartesian product of the given values on a
+          Dask LocalCluster (--workers N) or a running cluster (--scheduler ADDRESS), into
+          target/sweep/ (--out DIR); a rerun skips finished cases. `sweep --help` lists the
+          options, e.g. --speeds 1.0,1.6,2.2 --fills 0.5:0.5,1:1 --seeds 1,2 --set NAME=V1,V2";
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -43,6 +48,7 @@ fn main() -> ExitCode {
         Some("stress") => stress::run(),
         Some("bench") => bench::run(),
         Some("paper") => paper::run(&args[1..]),
+        Some("sweep") => sweep::run(&args[1..]),
         Some("-h" | "--help" | "help") => {
             println!("{USAGE}");
             Ok(())

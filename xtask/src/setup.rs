@@ -171,7 +171,8 @@ fn imports_ok(python: &Path) -> bool {
     Command::new(python)
         .args([
             "-c",
-            "import fmpy, numpy, matplotlib, pytest, moorpy, neuralfoil, libcosimpy, moordyn, pythonfmu",
+            "import fmpy, numpy, matplotlib, pytest, moorpy, neuralfoil, libcosimpy, moordyn, pythonfmu, \
+             dask.distributed, pyarrow, tqdm",
         ])
         .output()
         .map(|out| out.status.success())
