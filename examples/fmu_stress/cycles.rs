@@ -25,7 +25,7 @@
 //! CPU natively, 3.6 minutes under valgrind as `cargo xtask stress` runs it (22 times slower;
 //! 34 times with libm's FMA paths, 55 with uninitialised-value tracking on as well).
 
-use super::library::{Fmu, Instance, Log};
+use super::library::{expect, ok, Fmu, Instance, Log};
 use super::{real_outputs, RESOURCES};
 use dual_rotor_oct::fmi::types::{Fmi2FmuState, Status};
 use dual_rotor_oct::fmi::variables::{vr, GUID};
@@ -79,20 +79,6 @@ pub fn run(fmu: &Fmu) -> Result<(), String> {
         counts.messages
     );
     Ok(())
-}
-
-fn expect(what: &str, status: c_int, wanted: Status) -> Result<(), String> {
-    if status == wanted as c_int {
-        Ok(())
-    } else {
-        Err(format!(
-            "{what} returned status {status}, expected {wanted:?}"
-        ))
-    }
-}
-
-fn ok(what: &str, status: c_int) -> Result<(), String> {
-    expect(what, status, Status::Ok)
 }
 
 fn cycle(fmu: &Fmu, i: usize, outputs: &[u32], counts: &mut Counts) -> Result<(), String> {

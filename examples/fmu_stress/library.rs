@@ -290,3 +290,18 @@ impl Drop for Instance<'_> {
         unsafe { (self.fmu.free_instance)(self.component) }
     }
 }
+
+/// `Ok` if a call returned `wanted`, else what it returned.
+pub fn expect(what: &str, status: c_int, wanted: Status) -> Result<(), String> {
+    if status == wanted as c_int {
+        Ok(())
+    } else {
+        Err(format!(
+            "{what} returned status {status}, expected {wanted:?}"
+        ))
+    }
+}
+
+pub fn ok(what: &str, status: c_int) -> Result<(), String> {
+    expect(what, status, Status::Ok)
+}

@@ -10,9 +10,8 @@
 //! of one heap block (32 bytes at least, glibc's smallest chunk) every 25 steps would add
 //! 828 000 / 25 × 32 B = 1.0 MiB over the remaining 23 hours.
 
-use super::library::{Fmu, Instance, Log};
+use super::library::{ok, Fmu, Instance, Log};
 use super::{real_outputs, RESOURCES};
-use dual_rotor_oct::fmi::types::Status;
 use dual_rotor_oct::fmi::variables::{vr, GUID};
 use std::time::Instant;
 
@@ -29,13 +28,6 @@ pub fn run(fmu: &Fmu) -> Result<(), String> {
     let log = Log::default();
     let instance = Instance::new(fmu, "soak", GUID, Some(RESOURCES), &log, false)
         .ok_or("fmi2Instantiate refused")?;
-    let ok = |what: &str, status| {
-        if status == Status::Ok as i32 {
-            Ok(())
-        } else {
-            Err(format!("{what} returned status {status}"))
-        }
-    };
     ok(
         "fmi2SetupExperiment",
         instance.setup_experiment(0.0, Some(DURATION)),
