@@ -12,8 +12,7 @@
 //!
 //! The per-module costs are criterion benchmarks of their own: `cargo bench --bench modules`.
 
-use crate::{cargo, exec, root, section, setup, Result};
-use std::process::Command;
+use crate::{cargo, exec, python_on_fmu, section, Result};
 use std::time::Instant;
 
 pub fn run() -> Result {
@@ -31,15 +30,7 @@ pub fn run() -> Result {
     exec(cargo().args(["bench", "--quiet", "--bench", "cost_curves"]))?;
 
     section("through the FMU with FMPy (python/bench.py)");
-    setup::run()?;
-    let fmu = crate::fmu::run()?;
-    exec(
-        Command::new(setup::venv_python())
-            .current_dir(root())
-            .arg(root().join("python/bench.py"))
-            .arg("--fmu")
-            .arg(&fmu),
-    )?;
+    python_on_fmu("bench.py", std::iter::empty::<&str>())?;
     eprintln!("xtask: bench took {:.0} s", clock.elapsed().as_secs_f64());
     Ok(())
 }

@@ -7,11 +7,13 @@ mod bench;
 mod demo;
 mod fmu;
 mod paper;
+mod reference;
 mod setup;
 mod stress;
 mod sweep;
 mod test;
 
+use std::ffi::OsStr;
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
@@ -33,6 +35,10 @@ commands:
           cable_segments and blade_elements, the turbulence field's share (docs/performance.md)
   paper   setup + fmu, then the seed paper's cases (Table 3, Fig. 3, Fig. 4, slides) through
           FMPy into target/paper/; rewrites the generated blocks of docs/validation.md
+  reference
+          setup + fmu, then python/reference.py: rewrites the reference results
+          tests/reference/<name>_out.csv of the scenarios in tests/reference/scenarios.toml
+          (NAME arguments: only those scenarios)
   sweep   setup + fmu, then python/sweep.py: the Cartesian product of the given values on a
           Dask LocalCluster (--workers N) or a running cluster (--scheduler ADDRESS), into
           target/sweep/ (--out DIR); a rerun skips finished cases. `sweep --help` lists the
@@ -48,6 +54,7 @@ fn main() -> ExitCode {
         Some("stress") => stress::run(),
         Some("bench") => bench::run(),
         Some("paper") => paper::run(&args[1..]),
+        Some("reference") => reference::run(&args[1..]),
         Some("sweep") => sweep::run(&args[1..]),
         Some("-h" | "--help" | "help") => {
             println!("{USAGE}");
@@ -93,6 +100,33 @@ pub fn cargo() -> Command {
 pub fn section(title: &str) {
     // Flushed by println's line buffering before a child process writes.
     println!("\n== {title}");
+}
+
+/// Sets up the machine, builds the FMU and runs `python/<script> --fmu <the FMU> <args>` with
+/// the venv's interpreter, headless (Matplotlib never tries to open a display).
+pub fn python_on_fmu<S: AsRef<OsStr>>(script: &str, args: impl IntoIterator<Item = S>) -> Result {
+    setup::run()?;
+    let fmu = fmu::run()?;
+    exec(
+        Command::new(setup::venv_python())
+            .current_dir(root())
+            .env("MPLBACKEND", "Agg")
+            .arg(root().join("python").join(script))
+            .arg("--fmu")
+            .arg(&fmu)
+            .args(args),
+    )
+}
+
+/// Ok if every one of `results` is, else their errors joined: for tasks that run all their
+/// parts even when one fails, so that one run reports everything.
+pub fn all_ok(results: impl IntoIterator<Item = Result>) -> Result {
+    let errors: Vec<String> = results.into_iter().filter_map(|r| r.err()).collect();
+    if errors.is_empty() {
+        Ok(())
+    } else {
+        Err(errors.join("; "))
+    }
 }
 
 /// Runs a command to completion with inherited stdio; a non-zero exit is an error.

@@ -3,29 +3,21 @@
 //! cases. It writes one CSV per case and the figures into target/paper/, copies the figures to
 //! docs/figures/ and rewrites the generated `<!-- paper:... -->` blocks of docs/validation.md.
 
-use crate::{exec, root, setup, target_dir, Result};
-use std::process::Command;
+use crate::{python_on_fmu, root, target_dir, Result};
+use std::ffi::OsString;
 use std::time::Instant;
 
 /// `extra` are passed on to python/paper.py (e.g. `--jobs 1`).
 pub fn run(extra: &[String]) -> Result {
     let started = Instant::now();
-    setup::run()?;
-    let fmu = crate::fmu::run()?;
-    let result = exec(
-        Command::new(setup::venv_python())
-            .current_dir(root())
-            // Headless: never try to open a display.
-            .env("MPLBACKEND", "Agg")
-            .arg(root().join("python/paper.py"))
-            .arg("--fmu")
-            .arg(&fmu)
-            .arg("--out")
-            .arg(target_dir().join("paper"))
-            .arg("--doc")
-            .arg(root().join("docs/validation.md"))
-            .args(extra),
-    );
+    let mut args: Vec<OsString> = vec![
+        "--out".into(),
+        target_dir().join("paper").into(),
+        "--doc".into(),
+        root().join("docs/validation.md").into(),
+    ];
+    args.extend(extra.iter().map(OsString::from));
+    let result = python_on_fmu("paper.py", args);
     println!(
         "cargo xtask paper: wall time {:.1} s (setup, FMU build and cases)",
         started.elapsed().as_secs_f64()

@@ -10,7 +10,7 @@
 //! 3–4 minutes). valgrind is installed with apt-get when missing and we are root, as CI is, or
 //! have password-less sudo; otherwise the error says what to install.
 
-use crate::{cargo, exec, section, setup, target_dir, Result};
+use crate::{all_ok, cargo, exec, section, setup, target_dir, Result};
 use dual_rotor_oct::fmi::variables::MODEL_IDENTIFIER;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -65,14 +65,7 @@ pub fn run() -> Result {
             }
         });
     eprintln!("xtask: stress took {:.0} s", clock.elapsed().as_secs_f64());
-    match (cycles, soak) {
-        (Ok(()), Ok(())) => Ok(()),
-        (cycles, soak) => Err([cycles.err(), soak.err()]
-            .into_iter()
-            .flatten()
-            .collect::<Vec<_>>()
-            .join("; ")),
-    }
+    all_ok([cycles, soak])
 }
 
 /// Extracts the FMU's Linux binary into `dir`, as an importer unpacks the archive before it

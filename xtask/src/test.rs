@@ -1,6 +1,6 @@
 //! `cargo xtask test`: every test the project has, Rust and Python, against a fresh FMU.
 
-use crate::{cargo, exec, root, setup, Result};
+use crate::{all_ok, cargo, exec, root, setup, Result};
 use std::process::Command;
 
 pub fn run() -> Result {
@@ -22,12 +22,5 @@ pub fn run() -> Result {
             .env("DUAL_ROTOR_OCT_FMU", &fmu)
             .args(["-m", "pytest", "python/tests", "-q"]),
     );
-    match (rust, python) {
-        (Ok(()), Ok(())) => Ok(()),
-        (rust, python) => Err([rust.err(), python.err()]
-            .into_iter()
-            .flatten()
-            .collect::<Vec<_>>()
-            .join("; ")),
-    }
+    all_ok([rust, python])
 }

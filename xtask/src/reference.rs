@@ -1,0 +1,10 @@
+//! `cargo xtask reference`: build the FMU and rewrite the reference results
+//! `tests/reference/<name>_out.csv` of the scenarios in `tests/reference/scenarios.toml`
+//! (`python/reference.py`), which `python/tests/test_reference.py` compares every later build
+//! against. `names` limits it to those scenarios.
+
+use crate::{python_on_fmu, Result};
+
+pub fn run(names: &[String]) -> Result {
+    python_on_fmu("reference.py", names)
+}
