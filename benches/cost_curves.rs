@@ -14,8 +14,8 @@
 
 use dual_rotor_oct::fmi::values::Values;
 use dual_rotor_oct::model::{Parameters, Simulation};
-use dual_rotor_oct::physics::cable::IMPLICIT_SUBSTEP;
-use dual_rotor_oct::physics::turbulence::TurbulenceField;
+use dual_rotor_oct::physics::flow::turbulence::TurbulenceField;
+use dual_rotor_oct::physics::mooring::cable::IMPLICIT_SUBSTEP;
 use std::hint::black_box;
 use std::time::Instant;
 

@@ -16,15 +16,16 @@
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use dual_rotor_oct::fmi::values::Values;
 use dual_rotor_oct::model::{Parameters, Simulation, HUBS};
-use dual_rotor_oct::physics::cable::{Cable, CableProperties};
+use dual_rotor_oct::physics::body::frames;
+use dual_rotor_oct::physics::body::hull::Hull;
+use dual_rotor_oct::physics::body::kinematics::BodyMotion;
+use dual_rotor_oct::physics::flow::turbulence::TurbulenceSpec;
 use dual_rotor_oct::physics::flow::Flow;
-use dual_rotor_oct::physics::frames;
-use dual_rotor_oct::physics::hull::Hull;
-use dual_rotor_oct::physics::kinematics::BodyMotion;
+use dual_rotor_oct::physics::mooring::cable::{Cable, CableProperties};
 use dual_rotor_oct::physics::polar::Polar;
+use dual_rotor_oct::physics::rotor::blade::BladeElement;
+use dual_rotor_oct::physics::rotor::fau_20m::{blade, FAU_ROTOR, TIP_RADIUS};
 use dual_rotor_oct::physics::rotor::{torque_gain, Rotor};
-use dual_rotor_oct::physics::rotor_blade::{fau_20m_blade, BladeElement, FAU_ROTOR, TIP_RADIUS};
-use dual_rotor_oct::physics::turbulence::TurbulenceSpec;
 use dual_rotor_oct::physics::wing::Wing;
 use nalgebra::Vector3;
 use std::hint::black_box;
@@ -76,7 +77,7 @@ fn motion(flow: &Flow, t: f64) -> BodyMotion<'_> {
 /// The starboard rotor of the model (15 elements per blade), at its torque balance in `flow`
 /// with a settled wake.
 fn rotor(flow: &Flow) -> Rotor {
-    let blade: Arc<[BladeElement]> = fau_20m_blade(15).unwrap().into();
+    let blade: Arc<[BladeElement]> = blade(15).unwrap().into();
     let geometry = FAU_ROTOR;
     let mut r = Rotor::new(blade, geometry, HUBS[0], 1.0, torque_gain(TIP_RADIUS));
     r.balance(&motion(flow, 0.0));

@@ -3,12 +3,12 @@
 //!
 //! Columns: tsr,cp,ct,thrust_n,torque_nm; λ = 2…16; 3 blades, 30 elements, pitch 0, ρ 1030.
 
-use dual_rotor_oct::physics::bem::steady_rotor;
 use dual_rotor_oct::physics::constants::WATER_DENSITY;
-use dual_rotor_oct::physics::rotor_blade::{fau_20m_blade, FAU_ROTOR, TIP_RADIUS};
+use dual_rotor_oct::physics::rotor::bem::steady_rotor;
+use dual_rotor_oct::physics::rotor::fau_20m::{blade, FAU_ROTOR, TIP_RADIUS};
 
 fn main() {
-    let blade = fau_20m_blade(30).expect("the shipped blade parses");
+    let blade = blade(30).expect("the shipped blade parses");
     let geometry = FAU_ROTOR;
     let speed = 1.6;
     println!("tsr,cp,ct,thrust_n,torque_nm");

@@ -4,7 +4,7 @@
 //! Columns: XF,ZF,L,w,EA,HF,VF,LB (m, m, m, N/m, N, N, N, m), a header line first. Values are
 //! printed with Rust's shortest round-trip formatting, so they parse back to the same f64.
 
-use dual_rotor_oct::physics::catenary::{solve, CatenaryLine};
+use dual_rotor_oct::physics::mooring::catenary::{solve, CatenaryLine};
 
 /// Unstretched length [m], wet weight (46 − 20.6 kg/m)·g rounded [N/m], EA [N].
 const LINE: CatenaryLine = CatenaryLine {

@@ -6,8 +6,8 @@
 
 use dual_rotor_oct::fmi::values::Values;
 use dual_rotor_oct::model::{Inputs, Parameters, Simulation};
-use dual_rotor_oct::physics::cable::{Cable, CableProperties, IMPLICIT_SUBSTEP};
 use dual_rotor_oct::physics::flow::Flow;
+use dual_rotor_oct::physics::mooring::cable::{Cable, CableProperties, IMPLICIT_SUBSTEP};
 use nalgebra::Vector3;
 use std::time::Instant;
 

@@ -1,10 +1,10 @@
-//! Statistics and cost of the frozen turbulence field (`physics::turbulence`) for TI 0.10,
+//! Statistics and cost of the frozen turbulence field (`physics::flow::turbulence`) for TI 0.10,
 //! U_ref 1.6 m/s, seed 1 (or the seed given as the first argument):
 //!
 //!     cargo run --release --example turbulence_stats [-- SEED]
 
-use dual_rotor_oct::physics::field_statistics::{coherence, spectral_slope};
-use dual_rotor_oct::physics::turbulence::{
+use dual_rotor_oct::physics::flow::field_statistics::{coherence, spectral_slope};
+use dual_rotor_oct::physics::flow::turbulence::{
     TurbulenceField, TurbulenceSpec, SAMPLES, SAMPLE_BYTES, SPACING,
 };
 use nalgebra::Vector3;

@@ -11,8 +11,8 @@
 //! `initial_depth` and level attitude.
 
 use crate::model::Simulation;
-use crate::physics::frames;
-use crate::physics::rigid_body::BodyState;
+use crate::physics::body::frames;
+use crate::physics::body::rigid_body::BodyState;
 use nalgebra::{DMatrix, DVector, Vector3};
 
 /// Force and moment residuals accepted as equilibrium [N], [N m]: far below anything that

@@ -3,24 +3,27 @@
 //! Data flows one way per derivative evaluation: state → flow field → component forces →
 //! sum → derivatives. Nothing here allocates after [`Simulation::new`].
 
-use crate::physics::added_mass;
-use crate::physics::cable::{Cable, CableProperties};
+use crate::physics::body::added_mass;
+use crate::physics::body::frames;
+use crate::physics::body::hull::{
+    Hull, NACELLE_Y, TANK_DIAMETER, WING_CHORD, WING_SPAN, WING_THICKNESS,
+};
+use crate::physics::body::kinematics::BodyMotion;
+use crate::physics::body::mass::{DryBody, MassProperties};
+use crate::physics::body::rigid_body::{self, gyroscopic_moment, BodyState, BodyVector};
+use crate::physics::body::tank::BallastTank;
+use crate::physics::body::wrench::Wrench;
 use crate::physics::constants::GRAVITY;
 use crate::physics::controller::DepthController;
+use crate::physics::flow::turbulence::TurbulenceSpec;
 use crate::physics::flow::Flow;
-use crate::physics::frames;
-use crate::physics::hull::{Hull, NACELLE_Y, TANK_DIAMETER, WING_CHORD, WING_SPAN, WING_THICKNESS};
 use crate::physics::integrator::rk4;
-use crate::physics::kinematics::BodyMotion;
-use crate::physics::mass::{DryBody, MassProperties};
+use crate::physics::mooring::cable::{Cable, CableProperties};
 use crate::physics::polar::Polar;
-use crate::physics::rigid_body::{self, gyroscopic_moment, BodyState, BodyVector};
+use crate::physics::rotor::blade::BladeElement;
+use crate::physics::rotor::fau_20m::{self, FAU_ROTOR, TIP_RADIUS};
 use crate::physics::rotor::{torque_gain, Rotor, RotorLoads};
-use crate::physics::rotor_blade::{fau_20m_blade, BladeElement, FAU_ROTOR, TIP_RADIUS};
-use crate::physics::tank::BallastTank;
-use crate::physics::turbulence::TurbulenceSpec;
 use crate::physics::wing::{Wing, WingLoads};
-use crate::physics::wrench::Wrench;
 use nalgebra::{UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
@@ -306,7 +309,7 @@ impl HeldRotorLoads {
 }
 
 fn blade(elements: usize) -> Result<Arc<[BladeElement]>, String> {
-    Ok(fau_20m_blade(elements)?.into())
+    Ok(fau_20m::blade(elements)?.into())
 }
 
 impl Simulation {

@@ -2,9 +2,9 @@
 
 use dual_rotor_oct::fmi::values::Values;
 use dual_rotor_oct::model::{Inputs, Options, Simulation, HUB_DEPTH};
-use dual_rotor_oct::physics::frames;
-use dual_rotor_oct::physics::hull::BUOYANCY_TRIM_VOLUME;
-use dual_rotor_oct::physics::rigid_body::BodyState;
+use dual_rotor_oct::physics::body::frames;
+use dual_rotor_oct::physics::body::hull::BUOYANCY_TRIM_VOLUME;
+use dual_rotor_oct::physics::body::rigid_body::BodyState;
 use nalgebra::Vector3;
 use std::f64::consts::PI;
 

@@ -3,9 +3,9 @@
 
 use dual_rotor_oct::fmi::values::Values;
 use dual_rotor_oct::model::{Inputs, Parameters, Simulation};
-use dual_rotor_oct::physics::cable::{Cable, CableProperties};
-use dual_rotor_oct::physics::catenary::{self, CatenaryLine};
 use dual_rotor_oct::physics::flow::Flow;
+use dual_rotor_oct::physics::mooring::cable::{Cable, CableProperties};
+use dual_rotor_oct::physics::mooring::catenary::{self, CatenaryLine};
 use nalgebra::Vector3;
 use std::f64::consts::PI;
 

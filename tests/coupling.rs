@@ -5,9 +5,9 @@
 
 use dual_rotor_oct::fmi::values::Values;
 use dual_rotor_oct::model::{Parameters, Simulation};
-use dual_rotor_oct::physics::cable::Cable;
+use dual_rotor_oct::physics::mooring::cable::Cable;
+use dual_rotor_oct::physics::rotor::fau_20m::TIP_RADIUS;
 use dual_rotor_oct::physics::rotor::torque_gain;
-use dual_rotor_oct::physics::rotor_blade::TIP_RADIUS;
 
 const STEP: f64 = 0.1;
 

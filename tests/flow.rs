@@ -2,7 +2,7 @@
 
 use dual_rotor_oct::fmi::values::Values;
 use dual_rotor_oct::model::{Simulation, HUBS};
-use dual_rotor_oct::physics::frames;
+use dual_rotor_oct::physics::body::frames;
 
 /// The FMU's default parameters (the variable table's start values) with `shear`.
 fn sheared(shear: f64) -> Simulation {

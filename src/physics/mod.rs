@@ -13,25 +13,12 @@
 //!   down, yaw positive nose to starboard.
 //! Forces and moments are resolved in B, moments about the B origin.
 
-pub mod added_mass;
-pub mod bem;
-pub mod cable;
-pub mod catenary;
+pub mod body;
 pub mod constants;
 pub mod controller;
-pub mod dynamic_wake;
-pub mod field_statistics;
 pub mod flow;
-pub mod frames;
-pub mod hull;
 pub mod integrator;
-pub mod kinematics;
-pub mod mass;
+pub mod mooring;
 pub mod polar;
-pub mod rigid_body;
 pub mod rotor;
-pub mod rotor_blade;
-pub mod tank;
-pub mod turbulence;
 pub mod wing;
-pub mod wrench;

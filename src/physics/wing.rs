@@ -11,11 +11,11 @@
 //! C_L cos α (signs as the slides', forces opposite to the coefficients); the sum is the same.
 //! Near the surface each strip's loads scale with its submerged fraction, as the hull's do.
 
+use super::body::hull::submerged_fraction;
+use super::body::kinematics::BodyMotion;
+use super::body::wrench::Wrench;
 use super::constants::WATER_DENSITY;
-use super::hull::submerged_fraction;
-use super::kinematics::BodyMotion;
 use super::polar::Polar;
-use super::wrench::Wrench;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
@@ -115,8 +115,8 @@ impl Wing {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::physics::body::frames;
     use crate::physics::flow::Flow;
-    use crate::physics::frames;
     use nalgebra::Rotation3;
 
     /// The wing on a body at rest at 75 m with attitude `rot` and angular rate `rate`.

@@ -12,7 +12,7 @@
 //! not buoyancy. Neglected: the free surface inside a part-filled chamber (the water is a point
 //! mass at the chamber centre), sloshing, and the momentum of water entering or leaving.
 
-use super::constants::WATER_DENSITY;
+use crate::physics::constants::WATER_DENSITY;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 

@@ -22,7 +22,7 @@
 //! not model either; kept alone, the Munk moment of the wing's 600 t heave added mass would pitch
 //! the body over in a minute. Kinetic energy ½νᵀ(M_RB + M_A)ν is still conserved without loads.
 
-use super::constants::WATER_DENSITY;
+use crate::physics::constants::WATER_DENSITY;
 use nalgebra::{Matrix3, Matrix6, Vector3};
 use std::f64::consts::PI;
 

@@ -20,13 +20,18 @@
 //! body's roll acceleration is left out of the spin equation (it is the spin rate relative to
 //! the body that is integrated, and the body's roll rate stays below 1e-3 of it).
 
-use super::bem::{brent, solve_element, solve_element_near, ElementState, RotorGeometry};
-use super::constants::WATER_DENSITY;
-use super::dynamic_wake::{self, WakeElement};
-use super::kinematics::BodyMotion;
-use super::rigid_body::Spin;
-use super::rotor_blade::BladeElement;
-use super::wrench::Wrench;
+pub mod bem;
+pub mod blade;
+pub mod dynamic_wake;
+pub mod fau_20m;
+
+use crate::physics::body::kinematics::BodyMotion;
+use crate::physics::body::rigid_body::Spin;
+use crate::physics::body::wrench::Wrench;
+use crate::physics::constants::WATER_DENSITY;
+use bem::{brent, solve_element, solve_element_near, ElementState};
+use blade::{BladeElement, RotorGeometry};
+use dynamic_wake::WakeElement;
 use nalgebra::{Vector2, Vector3};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::{FRAC_PI_2, PI};
@@ -422,10 +427,10 @@ impl Rotor {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::physics::bem::steady_rotor;
+    use crate::physics::body::frames;
     use crate::physics::flow::Flow;
-    use crate::physics::frames;
-    use crate::physics::rotor_blade::{fau_20m_blade, FAU_ROTOR, HUB_RADIUS, TIP_RADIUS};
+    use bem::steady_rotor;
+    use fau_20m::{blade, FAU_ROTOR, HUB_RADIUS, TIP_RADIUS};
 
     const G: RotorGeometry = FAU_ROTOR;
 
@@ -442,7 +447,7 @@ mod tests {
     }
 
     fn rotor(sense: f64, gain: f64) -> Rotor {
-        let blade: Arc<[BladeElement]> = fau_20m_blade(15).unwrap().into();
+        let blade: Arc<[BladeElement]> = blade(15).unwrap().into();
         Rotor::new(blade, G, Vector3::new(4.0, 19.1, 0.0), sense, gain)
     }
 
@@ -468,7 +473,7 @@ mod tests {
         // the steady BEM of the annuli.
         let flow = Flow::uniform(1.6);
         let omega = 9.0 * 1.6 / TIP_RADIUS;
-        let blade = fau_20m_blade(15).unwrap();
+        let blade = blade(15).unwrap();
         let steady = steady_rotor(&blade, &G, WATER_DENSITY, 1.6, omega, 0.0);
         let mut r = rotor(1.0, torque_gain(TIP_RADIUS));
         r.speed = omega;
@@ -502,7 +507,7 @@ mod tests {
     fn free_rotor_runs_up_to_its_runaway_speed() {
         // With no generator torque the rotor accelerates until its hydrodynamic torque vanishes.
         let speed = settle(1.6, 0.0);
-        let blade = fau_20m_blade(15).unwrap();
+        let blade = blade(15).unwrap();
         let torque = |tsr: f64| {
             steady_rotor(&blade, &G, WATER_DENSITY, 1.6, tsr * 1.6 / TIP_RADIUS, 0.0).torque
         };
@@ -579,7 +584,7 @@ mod tests {
             r.update_wake(&m, dt);
             thrust.push(r.loads(&m).thrust);
         }
-        let blade = fau_20m_blade(15).unwrap();
+        let blade = blade(15).unwrap();
         let steady = steady_rotor(&blade, &G, WATER_DENSITY, 1.8, omega, 0.0);
         let last = *thrust.last().unwrap();
         assert!(

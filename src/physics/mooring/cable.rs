@@ -33,8 +33,8 @@
 //! - seabed: kBot 3e6 Pa/m and cBot 3e5 Pa·s/m over d·l (MoorDyn defaults, REFERENCE.md §3).
 
 use super::catenary::{self, CatenaryLine};
-use super::constants::{GRAVITY, WATER_DENSITY};
-use super::flow::Flow;
+use crate::physics::constants::{GRAVITY, WATER_DENSITY};
+use crate::physics::flow::Flow;
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;

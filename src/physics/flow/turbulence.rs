@@ -455,7 +455,7 @@ fn cholesky_lower(a: &SMatrix<f64, NODES, NODES>) -> Option<SMatrix<f64, NODES, 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::physics::field_statistics::{coherence, spectral_slope, spectrum};
+    use crate::physics::flow::field_statistics::{coherence, spectral_slope, spectrum};
     use std::sync::OnceLock;
 
     const TI: f64 = 0.1;

@@ -1,7 +1,7 @@
 //! The body's motion as the force models see it, and the water's velocity relative to a point
 //! of the body: the one place where the flow field and the body's kinematics meet.
 
-use super::flow::Flow;
+use crate::physics::flow::Flow;
 use nalgebra::{Rotation3, Vector3};
 
 #[derive(Clone, Copy)]

@@ -6,10 +6,14 @@
 //! depth d_ref. Turbulence, when present, adds a frozen fluctuation field scaled by the local
 //! mean speed (`turbulence.rs`).
 
-use super::turbulence::{TurbulenceField, TurbulenceSpec};
+#[cfg(any(test, feature = "testing"))]
+pub mod field_statistics;
+pub mod turbulence;
+
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
+use turbulence::{TurbulenceField, TurbulenceSpec};
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Flow {

@@ -7,7 +7,7 @@
 //! hub losses; Buhl's correction above a = 0.4 (k > 2/3). Forces per element follow from the
 //! relative velocity W and the normal and tangential coefficients cn, ct.
 
-use super::rotor_blade::BladeElement;
+use super::blade::{BladeElement, RotorGeometry};
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 
 /// What one element's solution gives.
@@ -23,14 +23,6 @@ pub struct ElementState {
     pub ct: f64,
     /// Squared relative speed [m²/s²].
     pub w2: f64,
-}
-
-/// Rotor geometry the element equations need.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct RotorGeometry {
-    pub blades: usize,
-    pub hub: f64,
-    pub tip: f64,
 }
 
 /// Prandtl's tip and hub loss factor.
@@ -247,6 +239,7 @@ pub fn solve_element_near(
 }
 
 /// Integrated steady loads of a rotor.
+#[cfg(any(test, feature = "testing"))]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SteadyLoads {
     pub thrust: f64,
@@ -258,6 +251,7 @@ pub struct SteadyLoads {
 
 /// Steady thrust, torque and power of a rotor of `blade` elements in a uniform axial stream
 /// `speed` [m/s] turning at `omega` [rad/s], water density `rho`.
+#[cfg(any(test, feature = "testing"))]
 pub fn steady_rotor(
     blade: &[BladeElement],
     g: &RotorGeometry,
@@ -289,7 +283,7 @@ pub fn steady_rotor(
 mod tests {
     use super::*;
     use crate::physics::constants::WATER_DENSITY;
-    use crate::physics::rotor_blade::{fau_20m_blade, FAU_ROTOR, TIP_RADIUS};
+    use crate::physics::rotor::fau_20m::{blade, FAU_ROTOR, TIP_RADIUS};
 
     const G: RotorGeometry = FAU_ROTOR;
 
@@ -297,7 +291,7 @@ mod tests {
     fn every_element_satisfies_blade_element_and_momentum_together() {
         // At the solution the blade-element thrust of an annulus equals the momentum thrust
         // 4πrρV²a(1 − a)F·dr (for a below Buhl's 0.4), element by element.
-        let blade = fau_20m_blade(15).unwrap();
+        let blade = blade(15).unwrap();
         let (v, omega) = (1.6, 10.0 * 1.6 / TIP_RADIUS);
         for e in &blade {
             let s = solve_element(e, &G, v, omega * e.radius, 0.0);
@@ -316,7 +310,7 @@ mod tests {
 
     #[test]
     fn warm_start_finds_the_same_root() {
-        let blade = fau_20m_blade(15).unwrap();
+        let blade = blade(15).unwrap();
         let omega = 10.0 * 1.6 / TIP_RADIUS;
         for e in &blade {
             let cold = solve_element(e, &G, 1.6, omega * e.radius, 0.0);
@@ -335,7 +329,7 @@ mod tests {
 
     #[test]
     fn power_stays_under_betz_at_every_tip_speed_ratio() {
-        let blade = fau_20m_blade(15).unwrap();
+        let blade = blade(15).unwrap();
         let mut best = (0.0, 0.0);
         for tsr in 2..=16 {
             let omega = tsr as f64 * 1.6 / TIP_RADIUS;

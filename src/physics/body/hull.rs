@@ -23,9 +23,9 @@
 //! hull that breaches, which only the unmoored body does.
 
 use super::added_mass::HullGeometry;
-use super::constants::{GRAVITY, WATER_DENSITY};
 use super::kinematics::BodyMotion;
 use super::wrench::Wrench;
+use crate::physics::constants::{GRAVITY, WATER_DENSITY};
 use nalgebra::{Rotation3, Vector3};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
@@ -319,8 +319,9 @@ mod tests {
     #[test]
     fn submerged_centre_of_buoyancy_is_the_origin() {
         let hull = Hull::baseline();
-        let rot =
-            crate::physics::frames::body_to_earth(&crate::physics::frames::attitude(0.1, 0.2, 0.3));
+        let rot = crate::physics::body::frames::body_to_earth(
+            &crate::physics::body::frames::attitude(0.1, 0.2, 0.3),
+        );
         let (w, b) = hull.buoyancy(&Vector3::new(0.0, 0.0, 100.0), &rot);
         assert!((b - WATER_DENSITY * GRAVITY * hull.volume()).abs() < 1e-6);
         assert!(w.moment.norm() < 1e-6 * b);
@@ -330,9 +331,9 @@ mod tests {
     fn deep_buoyancy_is_the_strips_sum() {
         // Below `reach` the closed form stands in for the sum over the strips.
         let hull = Hull::baseline();
-        let rot = crate::physics::frames::body_to_earth(&crate::physics::frames::attitude(
-            0.3, -0.4, 1.0,
-        ));
+        let rot = crate::physics::body::frames::body_to_earth(
+            &crate::physics::body::frames::attitude(0.3, -0.4, 1.0),
+        );
         let position = Vector3::new(5.0, -2.0, hull.reach + 0.01);
         let up = rot.inverse_transform_vector(&-Vector3::z());
         let mut sum = Wrench::default();
@@ -354,8 +355,9 @@ mod tests {
         // Water 1 m/s downward past the level body at rest: the drag pushes the body down
         // with ½ρ·Cd·(projected area)·1², tank 2.2 × 15 and two nacelles 6 × 4 at Cd 1.
         let hull = Hull::baseline();
-        let rot =
-            crate::physics::frames::body_to_earth(&crate::physics::frames::attitude(0.0, 0.0, 0.0));
+        let rot = crate::physics::body::frames::body_to_earth(
+            &crate::physics::body::frames::attitude(0.0, 0.0, 0.0),
+        );
         let still = Flow::uniform(0.0);
         let up = hull.drag(&BodyMotion {
             position: Vector3::new(0.0, 0.0, 80.0),

@@ -1,20 +1,12 @@
 //! The FAU 20 m rotor blade (REFERENCE.md §2: the single-rotor FAU model's
 //! `rotor_data_for_20m_fx83_varSp_varPi_P2F_GS.mat`, 25 stations of the FX 83-W family with
-//! 3-D-corrected polars over ±180°), shipped in `data/` and compiled into the binary, and its
-//! division into blade elements.
-//!
-//! Elements are the midpoints of equal-width annuli between hub and tip. An element's chord and
-//! pretwist interpolate the station table linearly in radius; its polar blends the two
-//! neighbouring stations' tables linearly in radius. Each element's blended table is resampled
-//! once, at construction, onto a uniform grid, so that its [`Polar`] lookup in the solver is a
-//! direct index.
+//! 3-D-corrected polars over ±180°), shipped in `data/` and compiled into the binary.
 
-use super::bem::RotorGeometry;
-use super::polar::Polar;
-use serde::{Deserialize, Serialize};
+use super::blade::{self, BladeElement, RotorGeometry, Station};
+use crate::physics::polar::Polar;
 
-pub const BLADE_CSV: &str = include_str!("../../data/fau_20m_rotor_blade.csv");
-pub const POLARS_CSV: &str = include_str!("../../data/fau_20m_rotor_polars.csv");
+pub const BLADE_CSV: &str = include_str!("../../../data/fau_20m_rotor_blade.csv");
+pub const POLARS_CSV: &str = include_str!("../../../data/fau_20m_rotor_polars.csv");
 
 /// Hub and tip radius of the FAU rotor [m] (REFERENCE.md §2).
 pub const HUB_RADIUS: f64 = 1.5;
@@ -25,37 +17,6 @@ pub const FAU_ROTOR: RotorGeometry = RotorGeometry {
     hub: HUB_RADIUS,
     tip: TIP_RADIUS,
 };
-/// Grid of the resampled element polars [deg]: fine enough that linear interpolation on it
-/// reproduces the stations' own linear interpolation to well under 0.1 % in the attached range.
-const GRID_STEP_DEG: f64 = 0.25;
-
-#[derive(Clone, Debug, PartialEq)]
-struct Station {
-    radius: f64,
-    chord: f64,
-    twist: f64,
-}
-
-/// One blade element with its own polar on a uniform grid.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct BladeElement {
-    /// Radius of the element's midpoint and its width [m].
-    pub radius: f64,
-    pub width: f64,
-    pub chord: f64,
-    /// Pretwist [rad], positive turning the leading edge into the inflow.
-    pub twist: f64,
-    polar: Polar,
-}
-
-impl BladeElement {
-    /// Lift and drag coefficients at angle of attack `alpha` [rad], any value (wrapped).
-    #[inline]
-    pub fn coefficients(&self, alpha: f64) -> (f64, f64) {
-        let (cl, cd, _) = self.polar.coefficients(alpha);
-        (cl, cd)
-    }
-}
 
 fn data_lines(text: &str) -> impl Iterator<Item = (usize, Vec<&str>)> {
     text.lines()
@@ -84,9 +45,6 @@ fn stations(text: &str) -> Result<Vec<Station>, String> {
             chord: number(f[2], line)?,
             twist: number(f[3], line)?.to_radians(),
         });
-    }
-    if out.len() < 2 || out.windows(2).any(|w| w[1].radius <= w[0].radius) {
-        return Err("blade table: radii must increase over at least two stations".into());
     }
     Ok(out)
 }
@@ -118,42 +76,11 @@ fn polars(text: &str, count: usize) -> Result<Vec<Polar>, String> {
         .collect()
 }
 
-/// The blade cut into `count` elements.
-pub fn fau_20m_blade(count: usize) -> Result<Vec<BladeElement>, String> {
-    if count == 0 {
-        return Err("a blade needs at least one element".into());
-    }
+/// The FAU blade cut into `count` elements.
+pub fn blade(count: usize) -> Result<Vec<BladeElement>, String> {
     let st = stations(BLADE_CSV)?;
     let pol = polars(POLARS_CSV, st.len())?;
-    let width = (TIP_RADIUS - HUB_RADIUS) / count as f64;
-    let grid = (360.0 / GRID_STEP_DEG).round() as usize + 1;
-    (0..count)
-        .map(|k| {
-            let r = HUB_RADIUS + (k as f64 + 0.5) * width;
-            // Neighbouring stations and the weight of the outer one, clamped at the ends.
-            let j = st.partition_point(|s| s.radius < r).clamp(1, st.len() - 1);
-            let w = ((r - st[j - 1].radius) / (st[j].radius - st[j - 1].radius)).clamp(0.0, 1.0);
-            let lerp = |a: f64, b: f64| a + w * (b - a);
-            let angles: Vec<f64> = (0..grid)
-                .map(|g| -180.0 + g as f64 * GRID_STEP_DEG)
-                .collect();
-            let (mut cl, mut cd) = (Vec::with_capacity(grid), Vec::with_capacity(grid));
-            for a in &angles {
-                let (l0, d0, _) = pol[j - 1].coefficients(a.to_radians());
-                let (l1, d1, _) = pol[j].coefficients(a.to_radians());
-                cl.push(lerp(l0, l1));
-                cd.push(lerp(d0, d1));
-            }
-            let zeros = vec![0.0; grid];
-            Ok(BladeElement {
-                radius: r,
-                width,
-                chord: lerp(st[j - 1].chord, st[j].chord),
-                twist: lerp(st[j - 1].twist, st[j].twist),
-                polar: Polar::from_table(angles, cl, cd, zeros)?,
-            })
-        })
-        .collect()
+    blade::elements(&st, &pol, HUB_RADIUS, TIP_RADIUS, count)
 }
 
 #[cfg(test)]
@@ -162,14 +89,14 @@ mod tests {
 
     #[test]
     fn shipped_blade_parses_and_interpolates_its_stations() {
-        let blade = fau_20m_blade(15).unwrap();
-        assert_eq!(blade.len(), 15);
-        let total: f64 = blade.iter().map(|e| e.width).sum();
+        let elements = blade(15).unwrap();
+        assert_eq!(elements.len(), 15);
+        let total: f64 = elements.iter().map(|e| e.width).sum();
         assert!((total - 8.5).abs() < 1e-12);
         // Chord falls from root to tip (station 4: 1.645 m, station 25: 0.246 m).
-        assert!(blade[0].chord > 1.4 && blade[14].chord < 0.3);
+        assert!(elements[0].chord > 1.4 && elements[14].chord < 0.3);
         // Station 13 sits at r = 5.75 m exactly: an element there takes its values.
-        let one = fau_20m_blade(1).unwrap();
+        let one = blade(1).unwrap();
         assert!((one[0].radius - 5.75).abs() < 1e-12);
         assert!((one[0].chord - 0.58334494).abs() < 1e-9);
         assert!((one[0].twist - 4.7987218f64.to_radians()).abs() < 1e-12);
@@ -177,7 +104,7 @@ mod tests {
 
     #[test]
     fn element_polar_reproduces_its_station_at_table_points() {
-        let one = fau_20m_blade(1).unwrap();
+        let one = blade(1).unwrap();
         let st = stations(BLADE_CSV).unwrap();
         let pol = polars(POLARS_CSV, st.len()).unwrap();
         // Station 13 at 4°: the grid point reproduces the station's own interpolation.
@@ -191,10 +118,16 @@ mod tests {
 
     #[test]
     fn malformed_tables_are_refused() {
-        assert!(stations(
-            "station,radius_m,chord_m,pretwist_deg,thickness_m\n1,2,1,0,0.1\n2,1,1,0,0.1\n"
+        let decreasing = stations(
+            "station,radius_m,chord_m,pretwist_deg,thickness_m\n1,2,1,0,0.1\n2,1,1,0,0.1\n",
         )
-        .is_err());
+        .unwrap();
+        let pol = polars(
+            "station,alpha_deg,cl,cd\n1,-180,0,1\n1,180,0,1\n2,-180,0,1\n2,180,0,1\n",
+            2,
+        )
+        .unwrap();
+        assert!(blade::elements(&decreasing, &pol, 1.0, 2.0, 5).is_err());
         assert!(polars(
             "station,alpha_deg,cl,cd\n1,-180,0,1\n1,0,1,nan\n1,180,0,1\n",
             1
