@@ -12,8 +12,7 @@
 //! clones of the started simulation; the best repeat is kept, the machine being shared.
 //! Communication steps of 0.1 s, as the FMPy run of `python/bench.py`.
 
-use dual_rotor_oct::fmi::values::Values;
-use dual_rotor_oct::model::{Parameters, Simulation};
+use dual_rotor_oct::model::{Inputs, Parameters, Simulation};
 use dual_rotor_oct::physics::flow::turbulence::TurbulenceField;
 use dual_rotor_oct::physics::mooring::cable::IMPLICIT_SUBSTEP;
 use std::hint::black_box;
@@ -29,13 +28,13 @@ fn parameters(segments: usize, elements: usize) -> Parameters {
         cable_segments: segments,
         blade_elements: elements,
         turbulence_intensity: 0.1,
-        ..Values::start().parameters()
+        ..Parameters::default()
     }
 }
 
 fn start(p: Parameters) -> (Simulation, f64) {
     let clock = Instant::now();
-    let (sim, warning) = Simulation::new(p, Values::start().inputs(), 0.0).unwrap();
+    let (sim, warning) = Simulation::new(p, Inputs::default(), 0.0).unwrap();
     if let Some(w) = warning {
         eprintln!("warning: {w}");
     }
@@ -81,7 +80,7 @@ fn curve(title: &str, x: &str, cases: &[(usize, usize)], pick: impl Fn(usize, us
         "{:>9} {:>9} {:>10} {:>12} {:>16} {:>14}",
         x, "start", "simulated", "wall", "real-time factor", "per solver step"
     );
-    let solver_step = Values::start().parameters().solver_step;
+    let solver_step = Parameters::default().solver_step;
     let steps = SPAN / solver_step;
     let mut points = Vec::new();
     // The cable's cost goes as segments × sub-steps (its explicit step shrinks with the
@@ -161,8 +160,8 @@ fn main() {
     );
     println!(
         "solver_step {} s, wake_interval {} s, {COMMUNICATION_STEP} s communication steps, {SPAN} s per case, best of {REPEATS}; start not timed",
-        Values::start().parameters().solver_step,
-        Values::start().parameters().wake_interval
+        Parameters::default().solver_step,
+        Parameters::default().wake_interval
     );
     if wants("cable") {
         curve(

@@ -14,8 +14,7 @@
 //! Wall-clock figures on a shared machine: compare ratios.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
-use dual_rotor_oct::fmi::values::Values;
-use dual_rotor_oct::model::{Parameters, Simulation, HUBS};
+use dual_rotor_oct::model::{Inputs, Parameters, Simulation, HUBS};
 use dual_rotor_oct::physics::body::frames;
 use dual_rotor_oct::physics::body::hull::Hull;
 use dual_rotor_oct::physics::body::kinematics::BodyMotion;
@@ -23,21 +22,20 @@ use dual_rotor_oct::physics::flow::turbulence::TurbulenceSpec;
 use dual_rotor_oct::physics::flow::Flow;
 use dual_rotor_oct::physics::mooring::cable::{Cable, CableProperties};
 use dual_rotor_oct::physics::polar::Polar;
-use dual_rotor_oct::physics::rotor::blade::BladeElement;
 use dual_rotor_oct::physics::rotor::fau_20m::{blade, FAU_ROTOR, TIP_RADIUS};
-use dual_rotor_oct::physics::rotor::{torque_gain, Rotor};
+use dual_rotor_oct::physics::rotor::generator::torque_gain;
+use dual_rotor_oct::physics::rotor::{Rotor, RotorParams};
 use dual_rotor_oct::physics::wing::Wing;
 use nalgebra::Vector3;
 use std::hint::black_box;
-use std::sync::Arc;
 use std::time::Duration;
 
 /// The model's default solver step and wake interval.
 fn step() -> f64 {
-    Values::start().parameters().solver_step
+    Parameters::default().solver_step
 }
 fn wake_interval() -> f64 {
-    Values::start().parameters().wake_interval
+    Parameters::default().wake_interval
 }
 /// The body's reference point at the baseline depth, level, facing the current.
 const BODY: Vector3<f64> = Vector3::new(0.0, 0.0, 75.0);
@@ -77,9 +75,13 @@ fn motion(flow: &Flow, t: f64) -> BodyMotion<'_> {
 /// The starboard rotor of the model (15 elements per blade), at its torque balance in `flow`
 /// with a settled wake.
 fn rotor(flow: &Flow) -> Rotor {
-    let blade: Arc<[BladeElement]> = blade(15).unwrap().into();
-    let geometry = FAU_ROTOR;
-    let mut r = Rotor::new(blade, geometry, HUBS[0], 1.0, torque_gain(TIP_RADIUS));
+    let mut r = Rotor::new(RotorParams {
+        blade: blade(15).unwrap().into(),
+        geometry: FAU_ROTOR,
+        hub: HUBS[0],
+        sense: 1.0,
+        gain: torque_gain(TIP_RADIUS),
+    });
     r.balance(&motion(flow, 0.0));
     r
 }
@@ -96,7 +98,7 @@ fn rotor_benches(c: &mut Criterion) {
             b.iter(|| {
                 t += step;
                 let l = r.loads(black_box(&motion(&flow, t)));
-                r.advance_spin(step, l.aero_torque);
+                r.advance_spin(step, l.hydro_torque);
                 l.thrust
             })
         });
@@ -109,7 +111,7 @@ fn rotor_benches(c: &mut Criterion) {
             b.iter(|| {
                 t += interval;
                 r.update_wake(black_box(&motion(&flow, t)), interval);
-                r.azimuth += 0.9;
+                r.turn(0.9);
             })
         });
     }
@@ -194,7 +196,7 @@ fn flow_benches(c: &mut Criterion) {
 fn parameters(turbulence: f64) -> Parameters {
     Parameters {
         turbulence_intensity: turbulence,
-        ..Values::start().parameters()
+        ..Parameters::default()
     }
 }
 
@@ -202,7 +204,7 @@ fn model_benches(c: &mut Criterion) {
     let mut g = c.benchmark_group("model");
     for (name, turbulence) in [("laminar", 0.0), ("turbulent", 0.1)] {
         let (mut sim, warning) =
-            Simulation::new(parameters(turbulence), Values::start().inputs(), 0.0).unwrap();
+            Simulation::new(parameters(turbulence), Inputs::default(), 0.0).unwrap();
         assert!(warning.is_none(), "{warning:?}");
         // Parts of a step at the model's present state: both rotors' loads (once per step) and
         // the rest of the body's loads (once per RK4 stage, four per step).

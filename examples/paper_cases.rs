@@ -5,12 +5,11 @@
 //! Fig. 3: 50/50 fills, flow speed 1.0…2.2 m/s from the start, 20 min. The paper's power is read
 //! as one generator's (REFERENCE.md §1), so it stands next to `power_1`.
 
-use dual_rotor_oct::fmi::values::Values;
 use dual_rotor_oct::model::{Inputs, Outputs, Parameters, Simulation};
 
 /// The FMU's defaults, from the variable table.
 fn parameters() -> Parameters {
-    Values::start().parameters()
+    Parameters::default()
 }
 
 /// Final outputs and the peak power of generator 1 of a 1200 s run from the 50/50 start at
@@ -21,7 +20,7 @@ fn run(speed: f64, fills: (f64, f64)) -> (Outputs, f64) {
         fill_fore: 0.5,
         fill_aft: 0.5,
         depth_ref: 75.0,
-        ..Values::start().inputs()
+        ..Inputs::default()
     };
     let (mut sim, warning) = Simulation::new(parameters(), start, 0.0).unwrap();
     if let Some(w) = warning {
@@ -35,8 +34,9 @@ fn run(speed: f64, fills: (f64, f64)) -> (Outputs, f64) {
                 fill_fore: fills.0,
                 fill_aft: fills.1,
                 depth_ref: 75.0,
-                ..Values::start().inputs()
-            });
+                ..Inputs::default()
+            })
+            .unwrap();
         }
         sim.advance(1.0).unwrap();
         peak = peak.max(sim.outputs().rotors[0].power);

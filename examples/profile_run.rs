@@ -7,8 +7,7 @@
 //!
 //! (`docs/performance.md` lists what it found.) An optional argument sets the simulated span [s].
 
-use dual_rotor_oct::fmi::values::Values;
-use dual_rotor_oct::model::{Parameters, Simulation};
+use dual_rotor_oct::model::{Inputs, Parameters, Simulation};
 use std::hint::black_box;
 use std::time::Instant;
 
@@ -19,10 +18,10 @@ fn main() {
         .unwrap_or(1200.0);
     let parameters = Parameters {
         turbulence_intensity: 0.1,
-        ..Values::start().parameters()
+        ..Parameters::default()
     };
     let clock = Instant::now();
-    let (mut sim, warning) = Simulation::new(parameters, Values::start().inputs(), 0.0).unwrap();
+    let (mut sim, warning) = Simulation::new(parameters, Inputs::default(), 0.0).unwrap();
     if let Some(w) = warning {
         eprintln!("warning: {w}");
     }

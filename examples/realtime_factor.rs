@@ -4,7 +4,6 @@
 //! per simulated second. Wall-clock figures: run on a quiet
 //! machine and compare ratios, not absolute times, between machines.
 
-use dual_rotor_oct::fmi::values::Values;
 use dual_rotor_oct::model::{Inputs, Parameters, Simulation};
 use dual_rotor_oct::physics::flow::Flow;
 use dual_rotor_oct::physics::mooring::cable::{Cable, CableProperties, IMPLICIT_SUBSTEP};
@@ -13,7 +12,7 @@ use std::time::Instant;
 
 /// The FMU's defaults (the variable table's start values) with `segments` and `turbulence`.
 fn parameters(segments: usize, turbulence: f64) -> Parameters {
-    let mut p = Values::start().parameters();
+    let mut p = Parameters::default();
     p.cable_segments = segments;
     p.turbulence_intensity = turbulence;
     p
@@ -25,12 +24,12 @@ fn main() {
         fill_fore: 0.5,
         fill_aft: 0.5,
         depth_ref: 75.0,
-        ..Values::start().inputs()
+        ..Inputs::default()
     };
     println!(
         "whole model (two rotors of 15 elements per blade with dynamic wake, wing, hull, cable),"
     );
-    let defaults = Values::start().parameters();
+    let defaults = Parameters::default();
     println!(
         "1.6 m/s, 50/50, solver_step {} s, wake_interval {} s, 1 s communication steps",
         defaults.solver_step, defaults.wake_interval

@@ -4,7 +4,6 @@
 //! Data flows one way: state → flow field → component forces → sum → derivatives. The physics
 //! (`physics`, `model`) knows nothing of FMI; `fmi` is the one thin layer over it.
 
-pub mod equilibrium;
 pub mod fmi;
 pub mod model;
 pub mod physics;

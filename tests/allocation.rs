@@ -7,9 +7,8 @@ mod capi;
 
 use dual_rotor_oct::fmi::exports::{fmi2DoStep, fmi2FreeInstance, fmi2GetReal};
 use dual_rotor_oct::fmi::types::FMI2_TRUE;
-use dual_rotor_oct::fmi::values::Values;
 use dual_rotor_oct::fmi::variables::{Causality, VarType};
-use dual_rotor_oct::model::Simulation;
+use dual_rotor_oct::model::{Inputs, Parameters, Simulation};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -38,12 +37,12 @@ static GLOBAL: Counting = Counting;
 #[test]
 fn stepping_allocates_nothing() {
     for (turbulence, control) in [(0.0, false), (0.1, true)] {
-        let mut p = Values::start().parameters();
+        let mut p = Parameters::default();
         p.turbulence_intensity = turbulence;
         p.depth_control = control;
         p.pump_rate = 0.023;
         let start = ALLOCATIONS.load(Ordering::Relaxed);
-        let (mut sim, _) = Simulation::new(p, Values::start().inputs(), 0.0).unwrap();
+        let (mut sim, _) = Simulation::new(p, Inputs::default(), 0.0).unwrap();
         sim.advance(1.0).unwrap();
         let before = ALLOCATIONS.load(Ordering::Relaxed);
         // The counter sees the start's allocations, so it would see the loop's.

@@ -11,7 +11,7 @@ mod capi;
 use capi::*;
 use dual_rotor_oct::fmi::exports::*;
 use dual_rotor_oct::fmi::instance::{Instance, MAX_STEP};
-use dual_rotor_oct::fmi::snapshot::Core;
+use dual_rotor_oct::fmi::snapshot::{self, Core};
 use dual_rotor_oct::fmi::state::State;
 use dual_rotor_oct::fmi::types::*;
 use dual_rotor_oct::fmi::variables::{
@@ -1061,7 +1061,10 @@ fn fmu_states() {
         for s in [State::Fatal, State::StepInProgress] {
             let mut core = Core::new();
             core.state = s;
-            inconsistent.push((format!("{s:?}"), core.serialize().unwrap()));
+            inconsistent.push((
+                format!("{s:?}"),
+                snapshot::Snapshot::of(&core).serialize().unwrap(),
+            ));
         }
         for s in [
             State::StepComplete,
@@ -1073,7 +1076,7 @@ fn fmu_states() {
             core.state = s;
             inconsistent.push((
                 format!("{s:?} without a simulation"),
-                core.serialize().unwrap(),
+                snapshot::Snapshot::of(&core).serialize().unwrap(),
             ));
         }
         // And one with fewer values than the table has rows.
@@ -1095,7 +1098,8 @@ fn fmu_states() {
     b.report();
 }
 
-/// The payload layout of src/fmi/snapshot.rs's Core, to forge what Core itself cannot hold.
+/// The payload layout of src/fmi/snapshot.rs's Snapshot, to forge what a Snapshot itself
+/// cannot hold.
 #[derive(Serialize)]
 struct Forged {
     state: State,
@@ -1103,12 +1107,12 @@ struct Forged {
     start_time: f64,
     stop_time: Option<f64>,
     simulation: Option<()>,
-    dirty: bool,
     start_warning: Option<String>,
 }
 
 impl Forged {
-    /// What Core::new() holds; `forged_layout_is_cores` checks the two agree.
+    /// What the snapshot of Core::new() holds; `forged_layout_is_the_snapshots` checks the two
+    /// agree.
     fn new() -> Self {
         Forged {
             state: State::Instantiated,
@@ -1116,7 +1120,6 @@ impl Forged {
             start_time: 0.0,
             stop_time: None,
             simulation: None,
-            dirty: true,
             start_warning: None,
         }
     }
@@ -1135,8 +1138,8 @@ impl Forged {
 }
 
 #[test]
-fn forged_layout_is_cores() {
-    let real = Core::new().serialize().unwrap();
+fn forged_layout_is_the_snapshots() {
+    let real = snapshot::Snapshot::of(&Core::new()).serialize().unwrap();
     assert_eq!(Forged::new().seal(&real), real);
 }
 

@@ -1,7 +1,6 @@
 //! The free body of the FMU-foundation issue against hand calculations from seed Tables 1–2.
 
-use dual_rotor_oct::fmi::values::Values;
-use dual_rotor_oct::model::{Inputs, Options, Simulation, HUB_DEPTH};
+use dual_rotor_oct::model::{Inputs, Options, Parameters, Simulation, ROTOR_AXIS_DEPTH};
 use dual_rotor_oct::physics::body::frames;
 use dual_rotor_oct::physics::body::hull::BUOYANCY_TRIM_VOLUME;
 use dual_rotor_oct::physics::body::rigid_body::BodyState;
@@ -32,19 +31,19 @@ fn neutral_fills() -> (f64, f64) {
     ((water + split) / 40.0, (water - split) / 40.0)
 }
 
-/// The free body: the cable is built (so the start is well defined) and then unhooked.
+/// The free body: the cable is built (so the start is well defined) and then unhooked; the
+/// fills are set past the inputs' range where the test asks for more than the chambers hold.
 fn simulation(fills: (f64, f64), flow: f64, step: f64) -> Simulation {
-    let mut p = Values::start().parameters();
+    let mut p = Parameters::default();
     p.solver_step = step;
     p.start_at_equilibrium = false;
     let i = Inputs {
         flow_speed: flow,
-        fill_fore: fills.0,
-        fill_aft: fills.1,
         depth_ref: 75.0,
-        ..Values::start().inputs()
+        ..Inputs::default()
     };
     let (mut sim, _) = Simulation::new(p, i, 0.0).unwrap();
+    sim.overfill([fills.0, fills.1]);
     sim.set_options(Options {
         hull_drag: true,
         mooring: false,
@@ -53,7 +52,7 @@ fn simulation(fills: (f64, f64), flow: f64, step: f64) -> Simulation {
     });
     let mut b = sim.body();
     b.position.x = 0.0;
-    sim.set_body(&b);
+    sim.place_body(&b);
     sim
 }
 
@@ -62,7 +61,7 @@ fn with_attitude(sim: &mut Simulation, roll: f64, pitch: f64, v: Vector3<f64>, w
     b.attitude = frames::attitude(roll, pitch, 0.0);
     b.velocity = v;
     b.rate = w;
-    sim.set_body(&b);
+    sim.place_body(&b);
 }
 
 #[test]
@@ -199,7 +198,7 @@ fn energy_is_conserved_without_drag() {
     let mut r = rest.body();
     r.velocity = Vector3::zeros();
     r.rate = Vector3::zeros();
-    rest.set_body(&r);
+    rest.place_body(&r);
     let kinetic = e0 - rest.energy();
     assert!(kinetic > 1e3, "{kinetic}");
     let mut worst: f64 = 0.0;
@@ -270,23 +269,22 @@ fn reaching_the_seabed_stops_the_run_with_the_reason() {
     // The model carries no contact of the body with the seabed: a turbine driven there must
     // stop the run and say why rather than sink through. Placed in still water with its rotor
     // rims 1 m above the seabed and heading down at 3 m/s, it gets there within the next second.
-    let mut p = Values::start().parameters();
+    let mut p = Parameters::default();
     p.start_at_equilibrium = false;
-    p.initial_depth = 325.0 - 1.0 - 10.0 - HUB_DEPTH;
-    let mut still = Values::start().inputs();
+    p.initial_depth = 325.0 - 1.0 - 10.0 - ROTOR_AXIS_DEPTH;
+    let mut still = Inputs::default();
     still.flow_speed = 0.0;
     let (mut sim, _) = Simulation::new(p, still, 0.0).unwrap();
     assert!((sim.lowest_point() - 324.0).abs() < 1e-9);
     let mut b = sim.body();
     b.velocity = Vector3::new(0.0, 0.0, 3.0);
-    sim.set_body(&b);
+    sim.place_body(&b);
     let why = sim.advance(1.0).expect_err("the rims pass the seabed");
     assert!(
         why.contains("seabed") && why.contains("not modelled"),
         "{why}"
     );
     // The default run stays clear of it: the check costs nothing there.
-    let (mut sim, _) =
-        Simulation::new(Values::start().parameters(), Values::start().inputs(), 0.0).unwrap();
+    let (mut sim, _) = Simulation::new(Parameters::default(), Inputs::default(), 0.0).unwrap();
     assert!(sim.advance(60.0).is_ok());
 }

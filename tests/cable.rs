@@ -1,7 +1,6 @@
 //! The lumped-mass mooring cable against the closed-form catenary, a taut-string frequency and
 //! its own convergence, and the moored turbine's static start.
 
-use dual_rotor_oct::fmi::values::Values;
 use dual_rotor_oct::model::{Inputs, Parameters, Simulation};
 use dual_rotor_oct::physics::flow::Flow;
 use dual_rotor_oct::physics::mooring::cable::{Cable, CableProperties};
@@ -185,7 +184,7 @@ fn cable_energy_decays_and_never_grows() {
 
 /// The FMU's defaults (the variable table's start values) with `n` segments.
 fn parameters(n: usize, equilibrium: bool) -> Parameters {
-    let mut p = Values::start().parameters();
+    let mut p = Parameters::default();
     p.cable_segments = n;
     p.seabed_depth = SEABED;
     p.start_at_equilibrium = equilibrium;
@@ -199,7 +198,7 @@ fn baseline_inputs() -> Inputs {
         fill_fore: 0.5,
         fill_aft: 0.5,
         depth_ref: 75.0,
-        ..Values::start().inputs()
+        ..Inputs::default()
     }
 }
 
@@ -266,7 +265,8 @@ fn pump_takes_the_fore_chamber_from_half_to_full_in_435_seconds() {
     sim.set_inputs(Inputs {
         fill_fore: 1.0,
         ..baseline_inputs()
-    });
+    })
+    .unwrap();
     let step = 0.02;
     let mut full_at = None;
     for k in 1..=25_000 {

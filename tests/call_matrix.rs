@@ -20,6 +20,7 @@ mod capi;
 use capi::*;
 use dual_rotor_oct::fmi::exports::*;
 use dual_rotor_oct::fmi::instance::Instance;
+use dual_rotor_oct::fmi::snapshot::Snapshot;
 use dual_rotor_oct::fmi::types::*;
 use libc::{c_int, size_t};
 use std::ffi::CStr;
@@ -193,7 +194,7 @@ impl Ctx {
                 let core = unsafe { &(*(self.inst as *const Instance)).core };
                 Fingerprint {
                     values: None,
-                    blob: core.serialize().unwrap(),
+                    blob: Snapshot::of(core).serialize().unwrap(),
                 }
             }
             (_, false) => Fingerprint::before(self.inst, readable),

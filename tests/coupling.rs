@@ -3,29 +3,28 @@
 //! checks the ports' axes, signs and timing; a generator that lets go must leave its rotor
 //! free-wheeling at a finite speed.
 
-use dual_rotor_oct::fmi::values::Values;
-use dual_rotor_oct::model::{Parameters, Simulation};
+use dual_rotor_oct::model::{GeneratorControl, Inputs, Parameters, Simulation};
 use dual_rotor_oct::physics::mooring::cable::Cable;
 use dual_rotor_oct::physics::rotor::fau_20m::TIP_RADIUS;
-use dual_rotor_oct::physics::rotor::torque_gain;
+use dual_rotor_oct::physics::rotor::generator::torque_gain;
 
 const STEP: f64 = 0.1;
 
 fn internal() -> Simulation {
-    Simulation::new(Values::start().parameters(), Values::start().inputs(), 0.0)
+    Simulation::new(Parameters::default(), Inputs::default(), 0.0)
         .unwrap()
         .0
 }
 
 /// The default case with the cable external, started where `reference` starts.
 fn external(reference: &Simulation, change: impl FnOnce(&mut Parameters)) -> Simulation {
-    let mut p = Values::start().parameters();
+    let mut p = Parameters::default();
     p.internal_cable = false;
     let o = reference.outputs();
     p.initial_x = o.x;
     p.initial_depth = o.depth;
     change(&mut p);
-    Simulation::new(p, Values::start().inputs(), 0.0).unwrap().0
+    Simulation::new(p, Inputs::default(), 0.0).unwrap().0
 }
 
 #[test]
@@ -37,13 +36,13 @@ fn the_internal_cable_run_outside_through_the_ports_gives_the_same_motion() {
     let mut sim = external(&reference, |_| {});
     let mut cable: Cable = reference.cable().clone();
     let flow = reference.flow().clone();
-    let mut inputs = Values::start().inputs();
+    let mut inputs = Inputs::default();
     let (mut worst_depth, mut worst_tension) = (0.0f64, 0.0f64);
     for k in 0..1200 {
         let t = k as f64 * STEP;
         let before = sim.outputs();
-        inputs.cable_force = cable.top_force(&before.cap, &before.cap_velocity, 0.0, &flow, t);
-        sim.set_inputs(inputs.clone());
+        inputs.set_cable_force(cable.top_force(&before.cap, &before.cap_velocity, 0.0, &flow, t));
+        sim.set_inputs(inputs.clone()).unwrap();
         sim.advance(STEP).unwrap();
         let after = sim.outputs();
         cable.advance(STEP, &before.cap, &after.cap, &flow, t);
@@ -70,15 +69,15 @@ fn the_torque_law_applied_from_outside_gives_the_internal_run() {
     // K·ω² from the rotor speed each step, held over the step (the internal law lags it by
     // 1.4 ms): the power and the speed must follow the internal generator's.
     let mut reference = internal();
-    let mut p = Values::start().parameters();
-    p.external_generator = true;
-    let mut sim = Simulation::new(p, Values::start().inputs(), 0.0).unwrap().0;
+    let mut p = Parameters::default();
+    p.generator_control = GeneratorControl::External;
+    let mut sim = Simulation::new(p, Inputs::default(), 0.0).unwrap().0;
     let gain = torque_gain(TIP_RADIUS);
-    let mut inputs = Values::start().inputs();
+    let mut inputs = Inputs::default();
     for _ in 0..600 {
         let o = sim.outputs();
-        inputs.generator_torque = o.rotors.map(|r| gain * r.speed * r.speed.abs());
-        sim.set_inputs(inputs.clone());
+        inputs.set_generator_torques(o.rotors.map(|r| gain * r.speed * r.speed.abs()));
+        sim.set_inputs(inputs.clone()).unwrap();
         sim.advance(STEP).unwrap();
         reference.advance(STEP).unwrap();
     }
@@ -99,9 +98,9 @@ fn the_torque_law_applied_from_outside_gives_the_internal_run() {
 fn a_generator_that_lets_go_leaves_its_rotor_free_wheeling_at_a_finite_speed() {
     // Zero torque on both generators (a grid loss): the rotors run up to the tip-speed ratio
     // where their hydrodynamic torque vanishes, above the design ratio, and stay there.
-    let mut p = Values::start().parameters();
-    p.external_generator = true;
-    let mut sim = Simulation::new(p, Values::start().inputs(), 0.0).unwrap().0;
+    let mut p = Parameters::default();
+    p.generator_control = GeneratorControl::External;
+    let mut sim = Simulation::new(p, Inputs::default(), 0.0).unwrap().0;
     let design = sim.outputs().rotors[0].tip_speed_ratio;
     let mut ratios = Vec::new();
     for _ in 0..1200 {
@@ -115,15 +114,15 @@ fn a_generator_that_lets_go_leaves_its_rotor_free_wheeling_at_a_finite_speed() {
         .fold((f64::INFINITY, 0.0f64), |(a, b), &x| (a.min(x), b.max(x)));
     println!(
         "design ratio {design:.2}; free-wheeling after 120 s: ratio {:.2} (last minute {lo:.2}–{hi:.2}), aero torque {:.0} N m, power {:.0} W, depth {:.2} m",
-        o.rotors[0].tip_speed_ratio, o.rotors[0].aero_torque, o.rotors[0].power, o.depth
+        o.rotors[0].tip_speed_ratio, o.rotors[0].hydro_torque, o.rotors[0].power, o.depth
     );
     assert!(lo > 1.2 * design && hi < 40.0, "{lo}–{hi}");
     assert!((hi - lo) < 0.02 * hi, "still running up: {lo}–{hi}");
     assert_eq!(o.rotors[0].power, 0.0);
     assert!(
-        o.rotors[0].aero_torque.abs() < 0.02 * 3.0e5,
+        o.rotors[0].hydro_torque.abs() < 0.02 * 3.0e5,
         "{}",
-        o.rotors[0].aero_torque
+        o.rotors[0].hydro_torque
     );
 }
 
@@ -131,14 +130,14 @@ fn a_generator_that_lets_go_leaves_its_rotor_free_wheeling_at_a_finite_speed() {
 fn an_external_generator_torque_shows_in_the_outputs_as_soon_as_it_is_set() {
     // The model description declares the generator torque and the power as depending directly
     // on the torque input: a read after a set must see it, from the start on.
-    let mut p = Values::start().parameters();
-    p.external_generator = true;
-    let mut sim = Simulation::new(p, Values::start().inputs(), 0.0).unwrap().0;
+    let mut p = Parameters::default();
+    p.generator_control = GeneratorControl::External;
+    let mut sim = Simulation::new(p, Inputs::default(), 0.0).unwrap().0;
     assert_eq!(sim.outputs().rotors[0].generator_torque, 0.0);
     assert_eq!(sim.outputs().rotors[0].power, 0.0);
-    let mut inputs = Values::start().inputs();
-    inputs.generator_torque = [123_456.0, 654_321.0];
-    sim.set_inputs(inputs);
+    let mut inputs = Inputs::default();
+    inputs.set_generator_torques([123_456.0, 654_321.0]);
+    sim.set_inputs(inputs).unwrap();
     let o = sim.outputs();
     assert_eq!(o.rotors.map(|r| r.generator_torque), [123_456.0, 654_321.0]);
     for r in o.rotors {

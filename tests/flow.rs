@@ -1,14 +1,13 @@
 //! The flow field as the turbine sees it: shear between the hubs.
 
-use dual_rotor_oct::fmi::values::Values;
-use dual_rotor_oct::model::{Simulation, HUBS};
+use dual_rotor_oct::model::{Inputs, Parameters, Simulation, HUBS};
 use dual_rotor_oct::physics::body::frames;
 
 /// The FMU's default parameters (the variable table's start values) with `shear`.
 fn sheared(shear: f64) -> Simulation {
-    let mut p = Values::start().parameters();
+    let mut p = Parameters::default();
     p.current_shear = shear;
-    let inputs = Values::start().inputs();
+    let inputs = Inputs::default();
     Simulation::new(p, inputs, 0.0).unwrap().0
 }
 
@@ -19,7 +18,7 @@ fn hub_speeds_differ_by_the_shear_times_their_depth_difference() {
     for (roll, pitch) in [(10f64, 0f64), (0.0, 8.0), (-6.0, -4.0)] {
         let mut b = sim.body();
         b.attitude = frames::attitude(roll.to_radians(), pitch.to_radians(), 0.0);
-        sim.set_body(&b);
+        sim.place_body(&b);
         let o = sim.outputs();
         let depth = HUBS.map(|h| (b.position + b.attitude * h).z);
         let expected = -shear * (depth[0] - depth[1]);
@@ -60,7 +59,7 @@ fn sheared_equilibrium_sits_where_the_profile_says() {
     assert!((end.pitch - start.pitch).abs() < 0.1f64.to_radians());
     // The shear moves the equilibrium (72.95 m against 75.15 m without it: the hubs sit above
     // the reference depth, in faster water), and the hubs see the profile's speed there.
-    let level = Simulation::new(Values::start().parameters(), Values::start().inputs(), 0.0)
+    let level = Simulation::new(Parameters::default(), Inputs::default(), 0.0)
         .unwrap()
         .0
         .outputs();
@@ -75,10 +74,10 @@ fn sheared_equilibrium_sits_where_the_profile_says() {
 }
 
 fn turbulent(seed: u64) -> Simulation {
-    let mut p = Values::start().parameters();
+    let mut p = Parameters::default();
     p.turbulence_intensity = 0.1;
     p.turbulence_seed = seed;
-    Simulation::new(p, Values::start().inputs(), 0.0).unwrap().0
+    Simulation::new(p, Inputs::default(), 0.0).unwrap().0
 }
 
 /// Depth, pitch and total power every second for `seconds`.
@@ -111,13 +110,14 @@ fn a_seed_fixes_the_turbulent_run_and_another_seed_changes_it() {
 
 #[test]
 fn a_stored_turbulent_run_resumes_bit_for_bit() {
-    // What an FMU state holds: the simulation serialised, the field named by its spec and
-    // regenerated on reading.
+    // What an FMU state holds: the simulation's state serialised, the field named by its spec
+    // and regenerated when the simulation is rebuilt from the parameters.
     let mut sim = turbulent(3);
     record(&mut sim, 30);
-    let blob = postcard::to_stdvec(&sim).unwrap();
-    let mut restored: Simulation = postcard::from_bytes(&blob).unwrap();
-    restored.restore_tables().unwrap();
+    let blob = postcard::to_stdvec(&sim.state()).unwrap();
+    let state = postcard::from_bytes(&blob).unwrap();
+    let mut restored =
+        Simulation::restore(sim.parameters().clone(), Inputs::default(), state).unwrap();
     assert!(
         blob.len() < 100_000,
         "the state carries the spec, not the field: {} B",

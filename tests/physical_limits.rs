@@ -4,8 +4,7 @@
 //! `body_dynamics.rs`'s `reaching_the_seabed_stops_the_run_with_the_reason`; through the FMI,
 //! such a stop is fmi2Error and the error state, `tests/call_matrix.rs`.)
 
-use dual_rotor_oct::fmi::values::Values;
-use dual_rotor_oct::model::{Outputs, Simulation};
+use dual_rotor_oct::model::{Inputs, Outputs, Parameters, Simulation};
 use nalgebra::Vector3;
 
 /// Every scalar output, by name, for the finiteness checks.
@@ -30,7 +29,7 @@ fn scalars(o: &Outputs) -> Vec<(&'static str, f64)> {
         v.extend([
             ("power", r.power),
             ("thrust", r.thrust),
-            ("aero_torque", r.aero_torque),
+            ("hydro_torque", r.hydro_torque),
             ("generator_torque", r.generator_torque),
             ("speed", r.speed),
             ("tip_speed_ratio", r.tip_speed_ratio),
@@ -62,12 +61,12 @@ fn run(
     change: Option<(f64, f64)>,
     mut each: impl FnMut(f64, &Outputs),
 ) {
-    let mut inputs = Values::start().inputs();
+    let mut inputs = Inputs::default();
     while sim.time() < end - 1e-9 {
         if let Some((at, speed)) = change {
             if (sim.time() - at).abs() < 1e-6 {
                 inputs.flow_speed = speed;
-                sim.set_inputs(inputs.clone());
+                sim.set_inputs(inputs.clone()).unwrap();
             }
         }
         sim.advance(0.1).unwrap_or_else(|e| panic!("{e}"));
@@ -78,7 +77,7 @@ fn run(
 }
 
 fn default_start() -> Simulation {
-    Simulation::new(Values::start().parameters(), Values::start().inputs(), 0.0)
+    Simulation::new(Parameters::default(), Inputs::default(), 0.0)
         .unwrap()
         .0
 }
@@ -159,9 +158,9 @@ fn flows_up_to_the_interface_limit_stay_stable() {
     // without the flow-dependent sub-step, 0.1 s steps diverged from 5.5 m/s. With it, every
     // accepted flow_speed runs; 10 m/s is beyond any ocean current.
     for speed in [4.0, 7.0, 10.0] {
-        let mut inputs = Values::start().inputs();
+        let mut inputs = Inputs::default();
         inputs.flow_speed = speed;
-        let (mut sim, _) = Simulation::new(Values::start().parameters(), inputs, 0.0).unwrap();
+        let (mut sim, _) = Simulation::new(Parameters::default(), inputs, 0.0).unwrap();
         let design = sim.outputs().rotors[0].tip_speed_ratio;
         run(&mut sim, 60.0, None, |_, _| {});
         let o = sim.outputs();
@@ -193,7 +192,7 @@ fn a_diverged_motion_is_stopped_with_what_diverged() {
             BodyKick::Velocity(v) => b.velocity = v,
             BodyKick::Rate(w) => b.rate = w,
         }
-        sim.set_body(&b);
+        sim.place_body(&b);
         let why = sim.advance(0.1).expect_err(label);
         println!("{label} kicked: {why}");
         assert!(

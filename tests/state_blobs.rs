@@ -4,25 +4,34 @@
 //! a matching digest, which reach the decoder and the state checks: none may panic there or in
 //! the step after it. Fixed seeds make the corpus the same on every run.
 
-use dual_rotor_oct::fmi::snapshot::Core;
-use dual_rotor_oct::model::Simulation;
+use dual_rotor_oct::fmi::snapshot::{Core, Snapshot};
+use dual_rotor_oct::fmi::state::State;
+use dual_rotor_oct::model::{Inputs, Parameters, Simulation};
 use rand_chacha::rand_core::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-fn valid_blob() -> Vec<u8> {
+/// The blob of an instance past initialization whose simulation of `parameters` has run 5 s.
+fn blob_of(parameters: Parameters) -> Vec<u8> {
     let mut core = Core::new();
-    let mut p = core.values.parameters();
-    p.turbulence_intensity = 0.1;
-    let (mut sim, _) = Simulation::new(p, core.values.inputs(), 0.0).unwrap();
+    let (mut sim, _) = Simulation::new(parameters, Inputs::default(), 0.0).unwrap();
     sim.advance(5.0).unwrap();
     core.simulation = Some(sim);
-    core.serialize().unwrap()
+    core.state = State::StepComplete;
+    core.dirty = false;
+    Snapshot::of(&core).serialize().unwrap()
+}
+
+fn valid_blob() -> Vec<u8> {
+    blob_of(Parameters {
+        turbulence_intensity: 0.1,
+        ..Parameters::default()
+    })
 }
 
 #[test]
 fn damaged_blobs_are_refused_without_a_panic() {
     let blob = valid_blob();
-    assert!(Core::deserialize(&blob).is_ok());
+    assert!(Snapshot::deserialize(&blob).is_ok());
     let mut rng = ChaCha8Rng::seed_from_u64(2026);
     let below = |n: usize, rng: &mut ChaCha8Rng| (rng.next_u64() % n as u64) as usize;
     let mut counts = [0usize; 5];
@@ -63,7 +72,7 @@ fn damaged_blobs_are_refused_without_a_panic() {
         if damaged == blob {
             continue;
         }
-        let result = std::panic::catch_unwind(|| Core::deserialize(&damaged).is_err());
+        let result = std::panic::catch_unwind(|| Snapshot::deserialize(&damaged).is_err());
         assert_eq!(
             result.ok(),
             Some(true),
@@ -88,17 +97,13 @@ fn reseal(mut b: Vec<u8>) -> Vec<u8> {
 fn resealed_payload_damage_never_panics_in_the_reader_or_the_next_step() {
     const CASES: usize = 10_000;
     // Laminar, so that an accepted blob does not regenerate a turbulence field (20 ms) each time.
-    let mut core = Core::new();
-    let (mut sim, _) =
-        Simulation::new(core.values.parameters(), core.values.inputs(), 0.0).unwrap();
-    sim.advance(5.0).unwrap();
-    core.simulation = Some(sim);
-    let blob = core.serialize().unwrap();
+    let blob = blob_of(Parameters::default());
     let payload_start = 8 + 4 + 4 + dual_rotor_oct::fmi::variables::GUID.len() + 8;
     let payload_end = blob.len() - 32;
     let mut rng = ChaCha8Rng::seed_from_u64(2027);
     let below = |n: usize, rng: &mut ChaCha8Rng| (rng.next_u64() % n as u64) as usize;
-    let (mut refused, mut accepted, mut step_errors) = (0usize, 0usize, 0usize);
+    let (mut refused, mut accepted) = (0usize, 0usize);
+    let (mut restore_errors, mut step_errors) = (0usize, 0usize);
     for case in 0..CASES {
         let mut b = blob.clone();
         for _ in 0..1 + below(8, &mut rng) {
@@ -110,17 +115,27 @@ fn resealed_payload_damage_never_panics_in_the_reader_or_the_next_step() {
             }
         }
         let b = reseal(b);
-        let read = std::panic::catch_unwind(|| Core::deserialize(&b));
-        let core = match read {
+        let read = std::panic::catch_unwind(|| Snapshot::deserialize(&b));
+        let snapshot = match read {
             Err(_) => panic!("case {case}: the reader panicked"),
             Ok(Err(_)) => {
                 refused += 1;
                 continue;
             }
-            Ok(Ok(core)) => core,
+            Ok(Ok(snapshot)) => snapshot,
         };
         accepted += 1;
-        // A decoded state may hold any values: the next step may refuse it, never panic.
+        // A decoded state may hold any values: its restore or the next step may refuse it,
+        // never panic.
+        let restored = std::panic::catch_unwind(|| snapshot.restore(&Core::new()));
+        let core = match restored {
+            Err(_) => panic!("case {case}: restoring a resealed blob panicked"),
+            Ok(Err(_)) => {
+                restore_errors += 1;
+                continue;
+            }
+            Ok(Ok(core)) => core,
+        };
         if let Some(mut sim) = core.simulation {
             let stepped = std::panic::catch_unwind(move || sim.advance(0.1).is_ok());
             match stepped {
@@ -131,7 +146,7 @@ fn resealed_payload_damage_never_panics_in_the_reader_or_the_next_step() {
         }
     }
     eprintln!(
-        "resealed payload damage: {refused} refused by the reader, {accepted} decoded ({step_errors} of them refused by the next step)"
+        "resealed payload damage: {refused} refused by the reader, {accepted} decoded ({restore_errors} of them refused by the restore, {step_errors} by the next step)"
     );
     assert!(refused > 0 && refused + accepted == CASES);
 }

@@ -1,13 +1,12 @@
 //! The default solver step and wake interval against ones four times smaller: depth, pitch
 //! and power agree within 1 % over the baseline with a ballast step and over a turbulent run.
 
-use dual_rotor_oct::fmi::values::Values;
 use dual_rotor_oct::model::{Inputs, Parameters, Simulation};
 
 /// Depth, pitch and total power every second of a 300 s run with parameters `p`.
 fn run(mut p: Parameters, turbulence: f64, fill_step: bool) -> Vec<[f64; 3]> {
     p.turbulence_intensity = turbulence;
-    let inputs = Values::start().inputs();
+    let inputs = Inputs::default();
     let (mut sim, _) = Simulation::new(p, inputs.clone(), 0.0).unwrap();
     (0..300)
         .map(|t| {
@@ -16,7 +15,8 @@ fn run(mut p: Parameters, turbulence: f64, fill_step: bool) -> Vec<[f64; 3]> {
                     fill_fore: 0.6,
                     fill_aft: 0.4,
                     ..inputs.clone()
-                });
+                })
+                .unwrap();
             }
             sim.advance(1.0).unwrap();
             let o = sim.outputs();
@@ -28,7 +28,7 @@ fn run(mut p: Parameters, turbulence: f64, fill_step: bool) -> Vec<[f64; 3]> {
 /// The default parameters against `finer`, over a run with `turbulence` and maybe a ballast
 /// step.
 fn compare(finer: Parameters, turbulence: f64, fill_step: bool) {
-    let coarse = run(Values::start().parameters(), turbulence, fill_step);
+    let coarse = run(Parameters::default(), turbulence, fill_step);
     let fine = run(finer, turbulence, fill_step);
     let range = |k: usize| {
         let v = fine.iter().map(|r| r[k]);
@@ -62,13 +62,13 @@ fn compare(finer: Parameters, turbulence: f64, fill_step: bool) {
 }
 
 fn quarter_step() -> Parameters {
-    let mut p = Values::start().parameters();
+    let mut p = Parameters::default();
     p.solver_step /= 4.0;
     p
 }
 
 fn quarter_wake_interval() -> Parameters {
-    let mut p = Values::start().parameters();
+    let mut p = Parameters::default();
     p.wake_interval /= 4.0;
     p
 }

@@ -6,7 +6,7 @@
 
 use super::instance::Instance;
 use super::logger::{Logger, CATEGORY_CALLS};
-use super::snapshot::Core;
+use super::snapshot::Snapshot;
 use super::state::{Call, State};
 use super::types::*;
 use super::uri::resource_path;
@@ -393,12 +393,12 @@ pub unsafe extern "C" fn fmi2GetFMUstate(c: Fmi2Component, state: *mut Fmi2FmuSt
         if state.is_null() {
             return Err("FMUstate is a null pointer".into());
         }
-        let snapshot = inst.core.clone();
+        let snapshot = Snapshot::of(&inst.core);
         if (*state).is_null() {
             *state = Box::into_raw(Box::new(snapshot)) as Fmi2FmuState;
         } else {
             // The importer hands back a state of ours to be overwritten.
-            *((*state) as *mut Core) = snapshot;
+            *((*state) as *mut Snapshot) = snapshot;
         }
         Ok(Status::Ok)
     })
@@ -410,7 +410,7 @@ pub unsafe extern "C" fn fmi2SetFMUstate(c: Fmi2Component, state: Fmi2FmuState) 
         if state.is_null() {
             return Err("FMUstate is a null pointer".into());
         }
-        inst.core = (*(state as *const Core)).clone();
+        inst.core = (*(state as *const Snapshot)).restore(&inst.core)?;
         Ok(Status::Ok)
     })
 }
@@ -422,7 +422,7 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(c: Fmi2Component, state: *mut Fmi2FmuS
             return Err("FMUstate is a null pointer".into());
         }
         if !(*state).is_null() {
-            drop(Box::from_raw((*state) as *mut Core));
+            drop(Box::from_raw((*state) as *mut Snapshot));
             *state = ptr::null_mut();
         }
         Ok(Status::Ok)
@@ -439,7 +439,7 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
         if state.is_null() || size.is_null() {
             return Err("FMUstate or size is a null pointer".into());
         }
-        *size = (*(state as *const Core)).serialize()?.len();
+        *size = (*(state as *const Snapshot)).serialize()?.len();
         Ok(Status::Ok)
     })
 }
@@ -455,7 +455,7 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
         if state.is_null() {
             return Err("FMUstate is a null pointer".into());
         }
-        let blob = (*(state as *const Core)).serialize()?;
+        let blob = (*(state as *const Snapshot)).serialize()?;
         if size != blob.len() {
             return Err(format!(
                 "buffer of {size} bytes for a state of {} bytes",
@@ -479,11 +479,11 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
         if state.is_null() {
             return Err("FMUstate is a null pointer".into());
         }
-        let core = Core::deserialize(slice(bytes as *const u8, size, "serializedState")?)?;
+        let snapshot = Snapshot::deserialize(slice(bytes as *const u8, size, "serializedState")?)?;
         if (*state).is_null() {
-            *state = Box::into_raw(Box::new(core)) as Fmi2FmuState;
+            *state = Box::into_raw(Box::new(snapshot)) as Fmi2FmuState;
         } else {
-            *((*state) as *mut Core) = core;
+            *((*state) as *mut Snapshot) = snapshot;
         }
         Ok(Status::Ok)
     })

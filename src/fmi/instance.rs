@@ -111,8 +111,8 @@ impl Instance {
     fn prepare(&mut self) -> Result<(), String> {
         if self.core.dirty || self.core.simulation.is_none() {
             let (sim, warning) = Simulation::new(
-                self.core.values.parameters(),
-                self.core.values.inputs(),
+                self.core.values.parameters()?,
+                self.core.values.inputs()?,
                 self.core.start_time,
             )?;
             self.core.values.store_outputs(&sim.outputs());
@@ -190,13 +190,27 @@ impl Instance {
             self.check_settable(v)?;
             Self::check_value(v, take(x))?;
         }
+        // What the values were, so that a simulation refusing the new inputs leaves them so.
+        let mut previous = [0.0; VARIABLES.len()];
         for (&vr, &x) in vrs.iter().zip(values) {
             let i = Self::variable(vr, ty)?.0;
+            previous[i] = self.core.values.get(i);
             self.core.values.set(i, take(x));
         }
         match (self.core.state, self.core.simulation.as_mut()) {
             (State::StepComplete, Some(sim)) => {
-                sim.set_inputs(self.core.values.inputs());
+                let taken = self
+                    .core
+                    .values
+                    .inputs()
+                    .and_then(|inputs| sim.set_inputs(inputs));
+                if let Err(why) = taken {
+                    for &vr in vrs {
+                        let i = Self::variable(vr, ty)?.0;
+                        self.core.values.set(i, previous[i]);
+                    }
+                    return Err(why);
+                }
                 self.core.values.store_outputs(&sim.outputs());
             }
             _ => self.core.dirty = true,
@@ -231,7 +245,12 @@ impl Instance {
     pub fn exit_initialization_mode(&mut self) -> Result<Status, String> {
         self.prepare()?;
         self.core.state = State::StepComplete;
-        if self.core.values.parameters().depth_control {
+        let depth_control = self
+            .core
+            .simulation
+            .as_ref()
+            .is_some_and(|sim| sim.parameters().depth_control);
+        if depth_control {
             self.logger.log(
                 Status::Ok,
                 CATEGORY_EVENTS,

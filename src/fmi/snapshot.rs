@@ -1,25 +1,29 @@
 //! What an FMU state holds, and its serialized form: a versioned binary blob
 //! `MAGIC (8) | format version (u32 LE) | GUID length (u32 LE) | GUID | payload length (u64 LE) |
-//! payload (postcard of the Core) | SHA-256 of all that precedes (32)`. Anything else is
+//! payload (postcard of the [`Snapshot`]) | SHA-256 of all that precedes (32)`. The snapshot
+//! holds the values of the variables and the simulation's state, no constant: those the
+//! parameters rebuild. Anything else is
 //! refused: the digest catches the flipped bit that would otherwise decode into a wrong state,
 //! and a well-formed blob of a Core that no instance can have saved is refused too.
 
 use super::state::State;
 use super::values::Values;
 use super::variables::{Causality, VarType, GUID, VARIABLES};
-use crate::model::Simulation;
+use crate::model::{Simulation, SimulationState};
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
 const MAGIC: &[u8; 8] = b"DROCTFMU";
-const FORMAT_VERSION: u32 = 3;
+/// The payload's format: 4 holds each part's state and none of their constants, which the
+/// parameters rebuild (3 held the whole simulation).
+const FORMAT_VERSION: u32 = 4;
 const DIGEST: usize = 32;
 /// No honest payload comes near this; a larger length field is corrupt.
 const MAX_PAYLOAD: u64 = 1 << 30;
 
-/// Everything of an instance that fmi2GetFMUstate saves: the FMI state, the values of all
-/// variables and the physics.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+/// Everything of an instance that its calls change: the FMI state, the values of all
+/// variables, the experiment and the simulation.
+#[derive(Clone, Debug)]
 pub struct Core {
     pub state: State,
     pub values: Values,
@@ -34,6 +38,12 @@ pub struct Core {
     pub start_warning: Option<String>,
 }
 
+impl Default for Core {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
 impl Core {
     pub fn new() -> Self {
         Core {
@@ -45,6 +55,66 @@ impl Core {
             dirty: true,
             start_warning: None,
         }
+    }
+}
+
+/// An FMU state, as fmi2GetFMUstate hands it to the importer and the blob holds it: a Core
+/// whose simulation is reduced to its state, present only when it is current.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Snapshot {
+    state: State,
+    values: Values,
+    start_time: f64,
+    stop_time: Option<f64>,
+    simulation: Option<SimulationState>,
+    start_warning: Option<String>,
+}
+
+impl Snapshot {
+    /// The FMU state of `core`. A simulation built before a parameter changed is left out:
+    /// the next read or initialization rebuilds it anyway.
+    pub fn of(core: &Core) -> Snapshot {
+        Snapshot {
+            state: core.state,
+            values: core.values.clone(),
+            start_time: core.start_time,
+            stop_time: core.stop_time,
+            simulation: match &core.simulation {
+                Some(sim) if !core.dirty => Some(sim.state()),
+                _ => None,
+            },
+            start_warning: core.start_warning.clone(),
+        }
+    }
+
+    /// The Core this FMU state restores, in place of `current`: its simulation rebuilt from
+    /// the parameters, or, when `current`'s simulation is of the same parameters, that one's
+    /// constants put into the saved state. `current` is not changed.
+    pub fn restore(&self, current: &Core) -> Result<Core, String> {
+        let simulation = match &self.simulation {
+            None => None,
+            Some(x) => {
+                let parameters = self.values.parameters()?;
+                let inputs = self.values.inputs()?;
+                Some(match &current.simulation {
+                    Some(sim) if *sim.parameters() == parameters => {
+                        let mut sim = sim.clone();
+                        sim.set_state(inputs, x.clone())?;
+                        sim
+                    }
+                    _ => Simulation::restore(parameters, inputs, x.clone())?,
+                })
+            }
+        };
+        Ok(Core {
+            state: self.state,
+            values: self.values.clone(),
+            start_time: self.start_time,
+            stop_time: self.stop_time,
+            dirty: simulation.is_none(),
+            simulation,
+            start_warning: self.start_warning.clone(),
+        })
     }
 
     pub fn serialize(&self) -> Result<Vec<u8>, String> {
@@ -62,7 +132,7 @@ impl Core {
         Ok(blob)
     }
 
-    pub fn deserialize(blob: &[u8]) -> Result<Core, String> {
+    pub fn deserialize(blob: &[u8]) -> Result<Snapshot, String> {
         if blob.len() < MAGIC.len() + DIGEST {
             return Err("FMU state is truncated".into());
         }
@@ -75,6 +145,11 @@ impl Core {
             return Err("FMU state is damaged (its SHA-256 does not match)".into());
         }
         let version = u32::from_le_bytes(r.take(4)?.try_into().unwrap());
+        if version < FORMAT_VERSION {
+            return Err(format!(
+                "FMU state format version {version} was written by an older build of DualRotorOCT; this build reads version {FORMAT_VERSION} only"
+            ));
+        }
         if version != FORMAT_VERSION {
             return Err(format!(
                 "FMU state format version {version}, this FMU reads {FORMAT_VERSION}"
@@ -99,20 +174,16 @@ impl Core {
         if !r.0.is_empty() {
             return Err(format!("{} trailing bytes after the FMU state", r.0.len()));
         }
-        let mut core: Core =
+        let snapshot: Snapshot =
             postcard::from_bytes(payload).map_err(|e| format!("corrupt FMU state payload: {e}"))?;
-        core.check_consistent()?;
-        if let Some(sim) = core.simulation.as_mut() {
-            sim.restore_tables()
-                .map_err(|e| format!("corrupt FMU state payload: {e}"))?;
-        }
-        Ok(core)
+        snapshot.check_consistent()?;
+        Ok(snapshot)
     }
 
-    /// What every Core that fmi2GetFMUstate saves satisfies. A digest is no signature: a
-    /// blob built by other means can hold anything, and restoring such a Core would make
-    /// the instance panic at its next read or step (an index past the values, a step
-    /// without a simulation) or accept no call again (Fatal).
+    /// What every FMU state that fmi2GetFMUstate saves satisfies. A digest is no signature: a
+    /// blob built by other means can hold anything, and restoring such a state would make the
+    /// instance panic at its next read or step (an index past the values, a step without a
+    /// simulation) or accept no call again (Fatal).
     fn check_consistent(&self) -> Result<(), String> {
         if self.values.slots() != VARIABLES.len() {
             return Err(format!(
@@ -126,23 +197,15 @@ impl Core {
                 "FMU state in state {:?}, where fmi2GetFMUstate cannot be called",
                 self.state
             )),
-            State::StepComplete
-            | State::StepFailed
-            | State::StepCanceled
-            | State::Terminated
-            | State::Error
-                if self.simulation.is_none() =>
-            {
-                Err(format!(
-                    "FMU state in state {:?} without a simulation, which initialization builds",
-                    self.state
-                ))
-            }
+            State::Instantiated | State::InitializationMode => Ok(()),
+            _ if self.simulation.is_none() => Err(format!(
+                "FMU state in state {:?} without a simulation, which initialization builds",
+                self.state
+            )),
             _ => Ok(()),
         }?;
-        // Every input and parameter within its declared range, and past initialization a
-        // simulation built from exactly those parameters: a `solver_step` of 1e-300 would
-        // stall the next step.
+        // Every input and parameter within its declared range: a `solver_step` of 1e-300
+        // would stall the next step.
         for (i, v) in VARIABLES.iter().enumerate() {
             if !matches!(v.causality, Causality::Input | Causality::Parameter) {
                 continue;
@@ -160,22 +223,11 @@ impl Core {
                 ));
             }
         }
-        match &self.simulation {
-            Some(_)
-                if self.dirty
-                    && !matches!(self.state, State::Instantiated | State::InitializationMode) =>
-            {
-                Err(format!(
-                    "corrupt FMU state payload: changes pending in state {:?}",
-                    self.state
-                ))
-            }
-            Some(sim) if !self.dirty && *sim.parameters() != self.values.parameters() => Err(
-                "corrupt FMU state payload: the simulation's parameters differ from the variables'"
-                    .into(),
-            ),
-            _ => Ok(()),
+        if let Some(x) = &self.simulation {
+            x.check_fits(&self.values.parameters()?)
+                .map_err(|e| format!("corrupt FMU state payload: {e}"))?;
         }
+        Ok(())
     }
 }
 
@@ -195,25 +247,37 @@ impl<'a> Reader<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::{Inputs, Parameters};
+
+    /// A core past initialization whose simulation has run `seconds`.
+    fn stepped(parameters: Parameters, seconds: f64) -> Core {
+        let mut core = Core::new();
+        let (mut sim, _) = Simulation::new(parameters, Inputs::default(), 0.0).unwrap();
+        sim.advance(seconds).unwrap();
+        core.simulation = Some(sim);
+        core.state = State::StepComplete;
+        core.dirty = false;
+        core
+    }
 
     #[test]
     fn round_trip_and_every_corruption_refused() {
-        let mut core = Core::new();
-        let (mut sim, _) =
-            Simulation::new(core.values.parameters(), core.values.inputs(), 0.0).unwrap();
-        sim.advance(10.0).unwrap();
-        core.simulation = Some(sim);
-        let blob = core.serialize().unwrap();
+        let blob = Snapshot::of(&stepped(Parameters::default(), 10.0))
+            .serialize()
+            .unwrap();
         // Bytes, not values: unset outputs are NaN, which never compares equal.
-        assert_eq!(Core::deserialize(&blob).unwrap().serialize().unwrap(), blob);
-        assert!(Core::deserialize(&blob[..blob.len() - 1]).is_err());
+        assert_eq!(
+            Snapshot::deserialize(&blob).unwrap().serialize().unwrap(),
+            blob
+        );
+        assert!(Snapshot::deserialize(&blob[..blob.len() - 1]).is_err());
         let mut longer = blob.clone();
         longer.push(0);
-        assert!(Core::deserialize(&longer).is_err());
+        assert!(Snapshot::deserialize(&longer).is_err());
         // A flipped payload bit decodes (a float changes) but the digest refuses it.
         let mut flipped = blob.clone();
         flipped[blob.len() / 2] ^= 4;
-        let refused = Core::deserialize(&flipped).unwrap_err();
+        let refused = Snapshot::deserialize(&flipped).unwrap_err();
         assert!(refused.contains("SHA-256"), "{refused}");
         // Each header check, on blobs resealed with a matching digest.
         let reseal = |mut b: Vec<u8>| {
@@ -222,13 +286,20 @@ mod tests {
             b[n..].copy_from_slice(&d);
             b
         };
-        let refusal = |b: Vec<u8>| Core::deserialize(&reseal(b)).unwrap_err();
+        let refusal = |b: Vec<u8>| Snapshot::deserialize(&reseal(b)).unwrap_err();
         let mut magic = blob.clone();
         magic[0] ^= 1;
         assert!(refusal(magic).contains("magic"));
         let mut version = blob.clone();
         version[8] = 99;
         assert!(refusal(version).contains("version 99"));
+        let mut older = blob.clone();
+        older[8] = 3;
+        let why = refusal(older);
+        assert!(
+            why.contains("version 3 was written by an older build"),
+            "{why}"
+        );
         let mut guid = blob.clone();
         guid[17] ^= 1;
         assert!(refusal(guid).contains("GUID"));
@@ -236,6 +307,58 @@ mod tests {
         let at = 16 + GUID.len();
         absurd[at..at + 8].copy_from_slice(&u64::MAX.to_le_bytes());
         assert!(refusal(absurd).contains("absurd"));
-        assert!(Core::deserialize(&[]).is_err());
+        assert!(Snapshot::deserialize(&[]).is_err());
+    }
+
+    /// Steps `core`'s simulation by `h` and returns every output.
+    fn outputs_after(core: &mut Core, h: f64) -> Values {
+        let sim = core.simulation.as_mut().unwrap();
+        sim.advance(h).unwrap();
+        let mut values = Values::start();
+        values.store_outputs(&sim.outputs());
+        values
+    }
+
+    #[test]
+    fn a_restored_state_steps_on_bit_for_bit() {
+        // Turbulent, so that the field is rebuilt from its spec on the fresh path.
+        let parameters = Parameters {
+            turbulence_intensity: 0.1,
+            ..Parameters::default()
+        };
+        let mut original = stepped(parameters.clone(), 30.0);
+        let snapshot = Snapshot::of(&original);
+        let blob = snapshot.serialize().unwrap();
+        // Into the instance it came from (its constants kept), and into a fresh one (all
+        // rebuilt from the blob).
+        let mut same = snapshot.restore(&original).unwrap();
+        let fresh = Snapshot::deserialize(&blob).unwrap();
+        let mut rebuilt = fresh.restore(&Core::new()).unwrap();
+        let expected = outputs_after(&mut original, 20.0);
+        for (name, core) in [("same", &mut same), ("rebuilt", &mut rebuilt)] {
+            let got = outputs_after(core, 20.0);
+            for (i, v) in VARIABLES.iter().enumerate() {
+                if v.causality == Causality::Output {
+                    assert_eq!(
+                        got.get(i).to_bits(),
+                        expected.get(i).to_bits(),
+                        "{name}: {}",
+                        v.name
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_state_that_does_not_fit_its_parameters_is_refused() {
+        let snapshot = Snapshot::of(&stepped(Parameters::default(), 1.0));
+        let mut other = snapshot.clone();
+        other
+            .values
+            .set(crate::fmi::variables::slot::BLADE_ELEMENTS, 16.0);
+        let blob = other.serialize().unwrap();
+        let why = Snapshot::deserialize(&blob).unwrap_err();
+        assert!(why.contains("wake elements"), "{why}");
     }
 }

@@ -68,11 +68,3 @@ pub const fn index_of(vr: u32) -> Option<usize> {
     }
     None
 }
-
-/// Position of a variable that must exist; used in constants, so a missing one fails the build.
-pub const fn slot(vr: u32) -> usize {
-    match index_of(vr) {
-        Some(i) => i,
-        None => panic!("value reference not in the variable table"),
-    }
-}

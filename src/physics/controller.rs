@@ -15,11 +15,18 @@
 
 use serde::{Deserialize, Serialize};
 
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+/// The controller: its gains and its state.
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DepthController {
     /// Proportional gain [1/m] and integral gain [1/(m·s)], on the air fraction.
     pub kp: f64,
     pub ki: f64,
+    pub x: ControllerState,
+}
+
+/// What the controller carries from one update to the next.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ControllerState {
     /// ∫e dt [m·s].
     pub integral: f64,
     /// The water fill command of the last update.
@@ -31,13 +38,15 @@ impl DepthController {
         DepthController {
             kp,
             ki,
-            integral: 0.0,
-            last: 0.5,
+            x: ControllerState {
+                integral: 0.0,
+                last: 0.5,
+            },
         }
     }
 
     fn air(&self, error: f64) -> f64 {
-        self.kp * error + self.ki * self.integral
+        self.kp * error + self.ki * self.x.integral
     }
 
     /// Advances the integral over `dt` with the depth error `error` [m] and returns the water
@@ -47,10 +56,10 @@ impl DepthController {
         let saturated_high = unclamped >= 1.0 && error > 0.0;
         let saturated_low = unclamped <= 0.0 && error < 0.0;
         if !(saturated_high || saturated_low) {
-            self.integral += error * dt;
+            self.x.integral += error * dt;
         }
-        self.last = self.command(error);
-        self.last
+        self.x.last = self.command(error);
+        self.x.last
     }
 
     /// The water fill command for the present integral.
@@ -80,13 +89,13 @@ mod tests {
         for _ in 0..1000 {
             c.update(10.0, 1.0);
         }
-        assert_eq!(c.integral, 0.0);
+        assert_eq!(c.x.integral, 0.0);
         // Inside the band it integrates the error exactly.
         let mut c = DepthController::new(1.5, 1e-3);
         for _ in 0..100 {
             c.update(0.2, 0.5);
         }
-        assert!((c.integral - 10.0).abs() < 1e-9);
+        assert!((c.x.integral - 10.0).abs() < 1e-9);
         // Ki·∫e adds air: 1.5·0.2 + 1e-3·10 = 0.31 air, 0.69 water.
         assert!((c.command(0.2) - 0.69).abs() < 1e-12);
         // Coming back from saturation is immediate: after the unwound phase, a shallow error

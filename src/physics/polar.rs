@@ -18,7 +18,7 @@ const ANGLE_TOLERANCE_DEG: f64 = 1e-9;
 /// Largest accepted difference between the coefficients at -180 and +180 deg.
 const PERIODIC_TOLERANCE: f64 = 1e-12;
 
-#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Polar {
     /// Angles of attack [rad], strictly increasing from -pi to pi.
     alpha: Vec<f64>,

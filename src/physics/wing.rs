@@ -17,17 +17,14 @@ use super::body::wrench::Wrench;
 use super::constants::WATER_DENSITY;
 use super::polar::Polar;
 use nalgebra::Vector3;
-use serde::{Deserialize, Serialize};
 
 /// Static pitch of the chord line to body x (seed §3: +4°, near the section's best lift).
 pub const WING_PITCH: f64 = 4.0 * std::f64::consts::PI / 180.0;
 /// Strips per side: ten of 1.5 m.
 const STRIPS_PER_SIDE: usize = 10;
 
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Wing {
-    /// Constant data compiled into the binary: rebuilt, not stored, in an FMU state.
-    #[serde(skip, default = "shipped_polar")]
     polar: Polar,
     /// Quarter-chord points of the strips, body frame [m].
     points: Vec<Vector3<f64>>,
@@ -46,11 +43,6 @@ pub struct WingLoads {
     /// Total lift, positive towards the section's upper side [N], and drag [N].
     pub lift: f64,
     pub drag: f64,
-}
-
-/// The polar shipped in the binary; `polar::tests` checks that it parses.
-fn shipped_polar() -> Polar {
-    Polar::wing().expect("the shipped wing polar parses")
 }
 
 impl Wing {

@@ -1,29 +1,8 @@
-//! Attitude of the body: Euler angles, the seed's transformation matrix L_OB and the unit
+//! Attitude of the body (docs/physics.md, "Frames and signs"): Euler angles and the unit
 //! quaternion the integrator carries (no gimbal lock at ±90° pitch, which the extreme fill
-//! cases can approach).
+//! cases can approach); the tests check it against the seed's transformation matrix L_OB.
 
-use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
-
-/// The seed slides' L_OB, mapping heading-frame vectors into the body frame (v_B = L v_H), for
-/// roll φ, pitch θ and yaw ψ. The slides print two entries wrongly: (3,1) must be
-/// cψ sθ cφ + sψ sφ (printed with a minus) and (3,3) must be cθ cφ (printed cθ sφ); both follow
-/// from L_OB = R_x(φ)ᵀ R_y(θ)ᵀ R_z(ψ)ᵀ.
-pub fn l_ob(roll: f64, pitch: f64, yaw: f64) -> Matrix3<f64> {
-    let (sf, cf) = roll.sin_cos();
-    let (st, ct) = pitch.sin_cos();
-    let (sa, ca) = yaw.sin_cos();
-    Matrix3::new(
-        ca * ct,
-        sa * ct,
-        -st,
-        ca * st * sf - sa * cf,
-        ca * cf + sa * st * sf,
-        ct * sf,
-        ca * st * cf + sa * sf,
-        -ca * sf + sa * st * cf,
-        ct * cf,
-    )
-}
+use nalgebra::{Rotation3, UnitQuaternion, Vector3};
 
 /// The fixed half turn about z from the earth frame O (x downstream) to the heading frame H
 /// (x upstream): v_O = HEADING v_H.
@@ -49,6 +28,28 @@ pub fn body_to_earth(q: &UnitQuaternion<f64>) -> Rotation3<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nalgebra::Matrix3;
+
+    /// The seed slides' L_OB, mapping heading-frame vectors into the body frame (v_B = L v_H), for
+    /// roll φ, pitch θ and yaw ψ. The slides print two entries wrongly: (3,1) must be
+    /// cψ sθ cφ + sψ sφ (printed with a minus) and (3,3) must be cθ cφ (printed cθ sφ); both follow
+    /// from L_OB = R_x(φ)ᵀ R_y(θ)ᵀ R_z(ψ)ᵀ.
+    fn l_ob(roll: f64, pitch: f64, yaw: f64) -> Matrix3<f64> {
+        let (sf, cf) = roll.sin_cos();
+        let (st, ct) = pitch.sin_cos();
+        let (sa, ca) = yaw.sin_cos();
+        Matrix3::new(
+            ca * ct,
+            sa * ct,
+            -st,
+            ca * st * sf - sa * cf,
+            ca * cf + sa * st * sf,
+            ct * sf,
+            ca * st * cf + sa * sf,
+            -ca * sf + sa * st * cf,
+            ct * cf,
+        )
+    }
 
     const CASES: [(f64, f64, f64); 5] = [
         (0.0, 0.0, 0.0),

@@ -27,11 +27,10 @@ use super::kinematics::BodyMotion;
 use super::wrench::Wrench;
 use crate::physics::constants::{GRAVITY, WATER_DENSITY};
 use nalgebra::{Rotation3, Vector3};
-use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
 /// A slice of the hull.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Strip {
     /// Centre, body frame [m].
     pub centre: Vector3<f64>,
@@ -47,7 +46,7 @@ pub struct Strip {
 }
 
 /// The end of a member that meets axial flow.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct EndFace {
     pub centre: Vector3<f64>,
     pub axis: Vector3<f64>,
@@ -56,7 +55,7 @@ pub struct EndFace {
     pub height: f64,
 }
 
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Hull {
     pub strips: Vec<Strip>,
     pub ends: Vec<EndFace>,

@@ -2,11 +2,10 @@
 
 use super::tank::BallastTank;
 use nalgebra::{Matrix3, Matrix6, Vector3};
-use serde::{Deserialize, Serialize};
 
 /// The structure without ballast water (seed Table 1 read as dry: its total mass and CG–CB
 /// offset describe the turbine before water is let into the tank).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct DryBody {
     /// Total mass [kg] (Table 1: 218 680 kg).
     pub mass: f64,
@@ -28,7 +27,7 @@ impl DryBody {
 }
 
 /// Mass properties about the body origin for one ballast state.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct MassProperties {
     pub mass: f64,
     /// Centre of gravity, body frame [m].

@@ -9,10 +9,49 @@ use super::wrench::Wrench;
 use nalgebra::{Quaternion, SVector, UnitQuaternion, Vector3, Vector6};
 
 /// Length of the body state vector: position (3), attitude quaternion (4), velocity (3) and
-/// angular rate (3).
+/// angular rate (3), at the offsets below.
 pub const BODY_STATES: usize = 13;
+const POSITION: usize = 0;
+const ATTITUDE: usize = 3;
+const VELOCITY: usize = 7;
+const RATE: usize = 10;
+/// The position's earth z, the depth.
+const DEPTH: usize = POSITION + 2;
+const _: () = assert!(RATE == VELOCITY + 3);
 
 pub type BodyVector = SVector<f64, BODY_STATES>;
+
+/// The depth of the body origin in a state vector [m], positive down.
+#[inline]
+pub fn depth(x: &BodyVector) -> f64 {
+    x[DEPTH]
+}
+
+/// The attitude quaternion (w, i, j, k) of a state vector, as it stands.
+#[inline]
+fn quaternion(x: &BodyVector) -> Quaternion<f64> {
+    Quaternion::new(
+        x[ATTITUDE],
+        x[ATTITUDE + 1],
+        x[ATTITUDE + 2],
+        x[ATTITUDE + 3],
+    )
+}
+
+#[inline]
+fn set_quaternion(x: &mut BodyVector, q: &Quaternion<f64>) {
+    x[ATTITUDE] = q.w;
+    x[ATTITUDE + 1] = q.i;
+    x[ATTITUDE + 2] = q.j;
+    x[ATTITUDE + 3] = q.k;
+}
+
+/// Puts a state vector's attitude back on the unit sphere, where an RK4 step leaves it off by
+/// O(h⁵).
+pub fn normalise_attitude(x: &mut BodyVector) {
+    let q = UnitQuaternion::from_quaternion(quaternion(x));
+    set_quaternion(x, q.quaternion());
+}
 
 /// The body's state. Position in the earth frame; attitude q maps body vectors to earth;
 /// velocity and rate in the body frame.
@@ -26,15 +65,11 @@ pub struct BodyState {
 
 impl BodyState {
     pub fn to_vector(&self) -> BodyVector {
-        let q = self.attitude.quaternion();
         let mut x = BodyVector::zeros();
-        x.fixed_rows_mut::<3>(0).copy_from(&self.position);
-        x[3] = q.w;
-        x[4] = q.i;
-        x[5] = q.j;
-        x[6] = q.k;
-        x.fixed_rows_mut::<3>(7).copy_from(&self.velocity);
-        x.fixed_rows_mut::<3>(10).copy_from(&self.rate);
+        x.fixed_rows_mut::<3>(POSITION).copy_from(&self.position);
+        set_quaternion(&mut x, self.attitude.quaternion());
+        x.fixed_rows_mut::<3>(VELOCITY).copy_from(&self.velocity);
+        x.fixed_rows_mut::<3>(RATE).copy_from(&self.rate);
         x
     }
 
@@ -42,10 +77,10 @@ impl BodyState {
     /// sphere at O(h⁵)).
     pub fn from_vector(x: &BodyVector) -> Self {
         BodyState {
-            position: x.fixed_rows::<3>(0).into_owned(),
-            attitude: UnitQuaternion::from_quaternion(Quaternion::new(x[3], x[4], x[5], x[6])),
-            velocity: x.fixed_rows::<3>(7).into_owned(),
-            rate: x.fixed_rows::<3>(10).into_owned(),
+            position: x.fixed_rows::<3>(POSITION).into_owned(),
+            attitude: UnitQuaternion::from_quaternion(quaternion(x)),
+            velocity: x.fixed_rows::<3>(VELOCITY).into_owned(),
+            rate: x.fixed_rows::<3>(RATE).into_owned(),
         }
     }
 
@@ -74,12 +109,11 @@ pub fn derivative(s: &BodyState, mass: &MassProperties, load: &Wrench) -> BodyVe
     let acc = mass.inverse * rhs;
     let q_dot = s.attitude.quaternion() * Quaternion::from_imag(*w) * 0.5;
     let mut dx = BodyVector::zeros();
-    dx.fixed_rows_mut::<3>(0).copy_from(&s.earth_velocity());
-    dx[3] = q_dot.w;
-    dx[4] = q_dot.i;
-    dx[5] = q_dot.j;
-    dx[6] = q_dot.k;
-    dx.fixed_rows_mut::<6>(7).copy_from(&acc);
+    dx.fixed_rows_mut::<3>(POSITION)
+        .copy_from(&s.earth_velocity());
+    set_quaternion(&mut dx, &q_dot);
+    // Velocity and rate follow each other: ν̇ = [v̇; ω̇].
+    dx.fixed_rows_mut::<6>(VELOCITY).copy_from(&acc);
     dx
 }
 

@@ -14,9 +14,8 @@
 
 use crate::physics::constants::WATER_DENSITY;
 use nalgebra::Vector3;
-use serde::{Deserialize, Serialize};
 
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct BallastTank {
     /// Volume of each chamber [m³].
     pub chamber_volume: f64,

@@ -79,3 +79,58 @@ pub fn coherence(fld: &TurbulenceField, dy: usize, dz: usize, lo: f64, hi: f64) 
     }
     (cross / (pj * pk).sqrt(), num / den)
 }
+
+/// The field's spectrum, coherence and independence of its components, which the statistics
+/// above measure; its other properties are tested in `turbulence.rs`.
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::physics::flow::turbulence::tests::field;
+    use crate::physics::flow::turbulence::NZ;
+
+    #[test]
+    fn spectrum_slope() {
+        let fld = field();
+        for (iy, iz, c) in [(4, 2, 0), (7, 3, 0), (2, 1, 2)] {
+            let s = spectral_slope(fld.node_series(iy, iz, c));
+            println!("slope at ({iy},{iz}) component {c}: {s:.4}");
+            assert!((s + 5.0 / 3.0).abs() < 0.1, "slope {s}");
+        }
+    }
+
+    #[test]
+    fn coherence_matches_veers() {
+        let fld = field();
+        for (dy, dz) in [(1, 0), (2, 0), (0, 1)] {
+            for (lo, hi) in [(0.002, 0.004), (0.005, 0.01), (0.01, 0.02)] {
+                let (est, veers) = coherence(fld, dy, dz, lo, hi);
+                println!(
+                    "r = {} m, {lo}–{hi} Hz: estimate {est:.3}, Veers {veers:.3}",
+                    SPACING * ((dy * dy + dz * dz) as f64).sqrt()
+                );
+                assert!((est - veers).abs() < 0.08, "{est} vs {veers}");
+            }
+        }
+    }
+
+    #[test]
+    fn components_are_independent() {
+        // Same node, u against w: the line-by-line cosine of the phase difference, averaged
+        // over the lines of 0.02–0.5 Hz and all nodes, ≈ 0 (±0.004 for independent phases).
+        let fld = field();
+        let (mut sum, mut n) = (0.0, 0.0);
+        for iz in 0..NZ {
+            for iy in 0..NY {
+                let a = spectrum(fld.node_series(iy, iz, 0));
+                let b = spectrum(fld.node_series(iy, iz, 2));
+                for k in 72..1800 {
+                    sum += (a[k] * b[k].conj()).re / (a[k].norm() * b[k].norm());
+                    n += 1.0;
+                }
+            }
+        }
+        let est = sum / n;
+        println!("u–w phase agreement at the same node, 0.02–0.5 Hz: {est:.4}");
+        assert!(est.abs() < 0.02, "{est}");
+    }
+}

@@ -11,21 +11,17 @@ pub mod field_statistics;
 pub mod turbulence;
 
 use nalgebra::Vector3;
-use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 use turbulence::{TurbulenceField, TurbulenceSpec};
 
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Flow {
     /// Mean current speed at `reference_depth` [m/s].
     pub speed: f64,
     /// Fall of the mean speed per metre of depth [1/s].
     pub shear: f64,
     pub reference_depth: f64,
-    /// What the turbulence field was generated for; an FMU state stores this, not the field.
-    turbulence_spec: Option<TurbulenceSpec>,
-    /// Rebuilt from its spec after an FMU state is read; shared by the copies of one run.
-    #[serde(skip)]
+    /// The turbulence field, if any, shared by the copies of one run.
     turbulence: Option<Arc<TurbulenceField>>,
 }
 
@@ -36,7 +32,6 @@ impl Flow {
             speed,
             shear: 0.0,
             reference_depth: 0.0,
-            turbulence_spec: None,
             turbulence: None,
         }
     }
@@ -46,7 +41,6 @@ impl Flow {
             speed,
             shear,
             reference_depth,
-            turbulence_spec: None,
             turbulence: None,
         }
     }
@@ -54,17 +48,12 @@ impl Flow {
     /// Adds the turbulence field of `spec` (generated here, 60–90 ms for the default grid).
     pub fn set_turbulence(&mut self, spec: TurbulenceSpec) -> Result<(), String> {
         self.turbulence = Some(Arc::new(TurbulenceField::generate(&spec)?));
-        self.turbulence_spec = Some(spec);
         Ok(())
     }
 
-    /// Regenerates the field an FMU state names but does not carry.
-    pub fn restore_turbulence(&mut self) -> Result<(), String> {
-        self.turbulence = match &self.turbulence_spec {
-            Some(spec) => Some(Arc::new(TurbulenceField::generate(spec)?)),
-            None => None,
-        };
-        Ok(())
+    /// Takes the turbulence field away: the mean flow is left.
+    pub fn clear_turbulence(&mut self) {
+        self.turbulence = None;
     }
 
     pub fn turbulence(&self) -> Option<&TurbulenceField> {

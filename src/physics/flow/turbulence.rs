@@ -453,9 +453,8 @@ fn cholesky_lower(a: &SMatrix<f64, NODES, NODES>) -> Option<SMatrix<f64, NODES, 
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
-    use crate::physics::flow::field_statistics::{coherence, spectral_slope, spectrum};
     use std::sync::OnceLock;
 
     const TI: f64 = 0.1;
@@ -472,7 +471,8 @@ mod tests {
         }
     }
 
-    fn field() -> &'static TurbulenceField {
+    /// The field of seed 1, generated once for all the tests that read it.
+    pub(crate) fn field() -> &'static TurbulenceField {
         static FIELD: OnceLock<TurbulenceField> = OnceLock::new();
         FIELD.get_or_init(|| TurbulenceField::generate(&spec(1)).unwrap())
     }
@@ -507,52 +507,6 @@ mod tests {
             }
         }
         println!("worst σ error {worst_sigma:.4}, worst TI error {worst_ti:.4}");
-    }
-
-    #[test]
-    fn spectrum_slope() {
-        let fld = field();
-        for (iy, iz, c) in [(4, 2, 0), (7, 3, 0), (2, 1, 2)] {
-            let s = spectral_slope(fld.node_series(iy, iz, c));
-            println!("slope at ({iy},{iz}) component {c}: {s:.4}");
-            assert!((s + 5.0 / 3.0).abs() < 0.1, "slope {s}");
-        }
-    }
-
-    #[test]
-    fn coherence_matches_veers() {
-        let fld = field();
-        for (dy, dz) in [(1, 0), (2, 0), (0, 1)] {
-            for (lo, hi) in [(0.002, 0.004), (0.005, 0.01), (0.01, 0.02)] {
-                let (est, veers) = coherence(fld, dy, dz, lo, hi);
-                println!(
-                    "r = {} m, {lo}–{hi} Hz: estimate {est:.3}, Veers {veers:.3}",
-                    SPACING * ((dy * dy + dz * dz) as f64).sqrt()
-                );
-                assert!((est - veers).abs() < 0.08, "{est} vs {veers}");
-            }
-        }
-    }
-
-    #[test]
-    fn components_are_independent() {
-        // Same node, u against w: the line-by-line cosine of the phase difference, averaged
-        // over the lines of 0.02–0.5 Hz and all nodes, ≈ 0 (±0.004 for independent phases).
-        let fld = field();
-        let (mut sum, mut n) = (0.0, 0.0);
-        for iz in 0..NZ {
-            for iy in 0..NY {
-                let a = spectrum(fld.node_series(iy, iz, 0));
-                let b = spectrum(fld.node_series(iy, iz, 2));
-                for k in 72..1800 {
-                    sum += (a[k] * b[k].conj()).re / (a[k].norm() * b[k].norm());
-                    n += 1.0;
-                }
-            }
-        }
-        let est = sum / n;
-        println!("u–w phase agreement at the same node, 0.02–0.5 Hz: {est:.4}");
-        assert!(est.abs() < 0.02, "{est}");
     }
 
     #[test]

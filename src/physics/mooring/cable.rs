@@ -39,7 +39,7 @@ use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct CableProperties {
     /// Unstretched length [m].
     pub length: f64,
@@ -84,9 +84,17 @@ impl CableProperties {
     }
 }
 
-/// The cable's state and its precomputed constants.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+/// The cable: its constants, its state and its scratch.
+#[derive(Clone, Debug, PartialEq)]
 pub struct Cable {
+    p: CableParams,
+    x: CableState,
+    m: CableScratch,
+}
+
+/// What the cable is made of and how it is cut, formed once.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CableParams {
     props: CableProperties,
     /// Unstretched segment length [m].
     l0: f64,
@@ -99,12 +107,39 @@ pub struct Cable {
     mass_normal: f64,
     mass_tangential: f64,
     seabed_depth: f64,
-    /// Node positions and velocities, earth frame; node 0 anchor, node N top.
-    pos: Vec<Vector3<f64>>,
-    vel: Vec<Vector3<f64>>,
-    /// Per-node force scratch, kept to avoid allocation.
+    /// Longest stable sub-step of the explicit scheme [s], which the static relaxation uses.
+    max_substep: f64,
+    segments: usize,
+}
+
+/// The nodes' positions and velocities, earth frame; node 0 anchor, node N top.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CableState {
+    pub pos: Vec<Vector3<f64>>,
+    pub vel: Vec<Vector3<f64>>,
+}
+
+impl CableState {
+    /// An error unless the state is of a cable of `n` segments.
+    pub fn check_segments(&self, n: usize) -> Result<(), String> {
+        if self.pos.len() != n + 1 || self.vel.len() != n + 1 {
+            return Err(format!(
+                "a cable state of {} positions and {} velocities, the cable has {} nodes",
+                self.pos.len(),
+                self.vel.len(),
+                n + 1
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Buffers refilled by every evaluation, kept so that none allocates.
+#[derive(Clone, Debug, PartialEq)]
+struct CableScratch {
+    /// Per-node forces.
     force: Vec<Vector3<f64>>,
-    /// Node tangents of the last force evaluation, kept for the mass split of the update.
+    /// Node tangents of the last force evaluation, for the mass split of the update.
     tangent: Vec<Vector3<f64>>,
     /// Segment tensions of the last force evaluation [N].
     tension: Vec<f64>,
@@ -112,9 +147,7 @@ pub struct Cable {
     /// millimetres within a body step and the flow field changes over a quarter second, so the
     /// sub-steps share one sample.
     water: Vec<Vector3<f64>>,
-    /// Longest stable sub-step of the explicit scheme [s], which the static relaxation uses.
-    max_substep: f64,
-    /// Scratch of the implicit sub-step: per segment its direction and its coupling block
+    /// Of the implicit sub-step: per segment its direction and its coupling block
     /// dt·C + dt²·K; per free node the inverse of its eliminated diagonal block and its
     /// eliminated right-hand side.
     segment_direction: Vec<Vector3<f64>>,
@@ -126,12 +159,11 @@ pub struct Cable {
     compression_stiffness: f64,
 }
 
-impl Cable {
-    /// A cable of `segments` segments whose nodes start at `nodes` (N + 1 points, anchor first),
-    /// at rest.
-    pub fn new(props: CableProperties, nodes: &[Vector3<f64>], seabed_depth: f64) -> Self {
-        let n = nodes.len() - 1;
-        let l0 = props.length / n as f64;
+impl CableParams {
+    /// The constants of a cable of `props` in `segments` segments, anchored on a seabed at
+    /// `seabed_depth`.
+    pub fn new(props: CableProperties, segments: usize, seabed_depth: f64) -> Self {
+        let l0 = props.length / segments as f64;
         let mu = props.mass_per_length;
         let ea = props.axial_stiffness;
         let ba = props.segment_damping_ratio * l0 * (ea * mu).sqrt();
@@ -146,7 +178,7 @@ impl Cable {
         let omega = 2.0 * (ea / l0 / mass_tangential).sqrt();
         let zeta = (ba / l0) * 2.0 / (2.0 * (ea / l0 * mass_tangential).sqrt());
         let max_substep = 0.8 * 2.0 * ((1.0 + zeta * zeta).sqrt() - zeta) / omega;
-        Cable {
+        CableParams {
             l0,
             ba,
             weight: props.wet_weight(),
@@ -154,37 +186,70 @@ impl Cable {
             mass_normal: mass + props.ca_normal * displaced,
             mass_tangential,
             seabed_depth,
-            pos: nodes.to_vec(),
-            vel: vec![Vector3::zeros(); n + 1],
-            force: vec![Vector3::zeros(); n + 1],
-            tangent: vec![Vector3::zeros(); n + 1],
-            water: vec![Vector3::zeros(); n + 1],
-            tension: vec![0.0; n],
             max_substep,
-            segment_direction: vec![Vector3::zeros(); n],
-            segment_block: vec![Matrix3::zeros(); n],
-            eliminated_inverse: vec![Matrix3::zeros(); n + 1],
-            eliminated_rhs: vec![Vector3::zeros(); n + 1],
-            compression_stiffness: 0.0,
+            segments,
             props,
         }
     }
+}
+
+impl Cable {
+    /// A cable of `segments` segments whose nodes start at `nodes` (N + 1 points, anchor first),
+    /// at rest.
+    pub fn new(props: CableProperties, nodes: &[Vector3<f64>], seabed_depth: f64) -> Self {
+        let n = nodes.len() - 1;
+        let state = CableState {
+            pos: nodes.to_vec(),
+            vel: vec![Vector3::zeros(); n + 1],
+        };
+        Self::with_state(CableParams::new(props, n, seabed_depth), state)
+            .expect("a state of the cable's own node count")
+    }
+
+    /// The cable of `p` in `state`; an error if the state's node count is not the cable's.
+    pub fn with_state(p: CableParams, state: CableState) -> Result<Self, String> {
+        let n = p.segments;
+        state.check_segments(n)?;
+        Ok(Cable {
+            p,
+            x: state,
+            m: CableScratch {
+                force: vec![Vector3::zeros(); n + 1],
+                tangent: vec![Vector3::zeros(); n + 1],
+                water: vec![Vector3::zeros(); n + 1],
+                tension: vec![0.0; n],
+                segment_direction: vec![Vector3::zeros(); n],
+                segment_block: vec![Matrix3::zeros(); n],
+                eliminated_inverse: vec![Matrix3::zeros(); n + 1],
+                eliminated_rhs: vec![Vector3::zeros(); n + 1],
+                compression_stiffness: 0.0,
+            },
+        })
+    }
+
+    pub fn params(&self) -> &CableParams {
+        &self.p
+    }
+
+    pub fn state(&self) -> &CableState {
+        &self.x
+    }
 
     pub fn segments(&self) -> usize {
-        self.pos.len() - 1
+        self.x.pos.len() - 1
     }
 
     pub fn properties(&self) -> &CableProperties {
-        &self.props
+        &self.p.props
     }
 
     pub fn nodes(&self) -> &[Vector3<f64>] {
-        &self.pos
+        &self.x.pos
     }
 
     /// Tension [N] of each segment at the last force evaluation, anchor first.
     pub fn tensions(&self) -> &[f64] {
-        &self.tension
+        &self.m.tension
     }
 
     /// The point at `fraction` of the unstretched length from the anchor, interpolated
@@ -193,26 +258,31 @@ impl Cable {
         let n = self.segments();
         let s = fraction.clamp(0.0, 1.0) * n as f64;
         let j = (s.floor() as usize).min(n - 1);
-        self.pos[j] + (self.pos[j + 1] - self.pos[j]) * (s - j as f64)
+        self.x.pos[j] + (self.x.pos[j + 1] - self.x.pos[j]) * (s - j as f64)
     }
 
     /// Tension of the segment at the anchor [N].
     pub fn anchor_tension(&self) -> f64 {
-        self.segment_tension(&self.pos[0], &self.pos[1], &self.vel[0], &self.vel[1])
-            .0
+        self.segment_tension(
+            &self.x.pos[0],
+            &self.x.pos[1],
+            &self.x.vel[0],
+            &self.x.vel[1],
+        )
+        .0
     }
 
     /// Elevation above the horizontal of the top segment, rising towards the top [rad].
     pub fn top_angle(&self) -> f64 {
         let n = self.segments();
-        let d = self.pos[n] - self.pos[n - 1];
+        let d = self.x.pos[n] - self.x.pos[n - 1];
         (-d.z).atan2(d.xy().norm())
     }
 
     /// Sets the free nodes' positions (the anchor and top stay) and brings them to rest.
     pub fn set_shape(&mut self, nodes: &[Vector3<f64>]) {
-        self.pos.copy_from_slice(nodes);
-        self.vel.iter_mut().for_each(|v| *v = Vector3::zeros());
+        self.x.pos.copy_from_slice(nodes);
+        self.x.vel.iter_mut().for_each(|v| *v = Vector3::zeros());
     }
 
     /// Axial force of the segment from `a` to `b`: positive in tension, along a→b.
@@ -227,14 +297,14 @@ impl Cable {
         let d = b - a;
         let len = d.norm();
         let q = d / len;
-        let strain = len / self.l0 - 1.0;
-        let strain_rate = q.dot(&(vb - va)) / self.l0;
+        let strain = len / self.p.l0 - 1.0;
+        let strain_rate = q.dot(&(vb - va)) / self.p.l0;
         let elastic = if strain > 0.0 {
-            self.props.axial_stiffness * strain
+            self.p.props.axial_stiffness * strain
         } else {
-            self.compression_stiffness * strain
+            self.m.compression_stiffness * strain
         };
-        (elastic + self.ba * strain_rate, q)
+        (elastic + self.p.ba * strain_rate, q)
     }
 
     /// Force the cable exerts on the body at the attachment point (earth frame) when the top is
@@ -252,8 +322,8 @@ impl Cable {
         t: f64,
     ) -> Vector3<f64> {
         let n = self.segments();
-        let vbelow = &self.vel[n - 1];
-        let below = self.pos[n - 1] + vbelow * ahead;
+        let vbelow = &self.x.vel[n - 1];
+        let below = self.x.pos[n - 1] + vbelow * ahead;
         let (tension, q) = self.segment_tension(&below, top, vbelow, top_vel);
         // The top node's tangent is the top segment's direction.
         -q * tension + self.node_loads(top, top_vel, &q, 0.5, &flow.velocity(top, t))
@@ -269,24 +339,25 @@ impl Cable {
         share: f64,
         water: &Vector3<f64>,
     ) -> Vector3<f64> {
-        let l = self.l0 * share;
-        let d = self.props.diameter;
-        let mut f = Vector3::new(0.0, 0.0, self.weight * l);
+        let l = self.p.l0 * share;
+        let d = self.p.props.diameter;
+        let mut f = Vector3::new(0.0, 0.0, self.p.weight * l);
         let u = water - v;
         let along = u.dot(tangent);
         let ut = tangent * along;
         let un = u - ut;
         let half_rho = 0.5 * WATER_DENSITY;
-        f += un * (half_rho * self.props.cd_normal * d * l * un.norm());
-        f += ut * (half_rho * self.props.cd_tangential * PI * d * l * along.abs());
-        f.z -= self.props.seabed_stiffness * d * l * smooth_penetration(p.z - self.seabed_depth);
+        f += un * (half_rho * self.p.props.cd_normal * d * l * un.norm());
+        f += ut * (half_rho * self.p.props.cd_tangential * PI * d * l * along.abs());
+        f.z -=
+            self.p.props.seabed_stiffness * d * l * smooth_penetration(p.z - self.p.seabed_depth);
         f
     }
 
     /// Samples the flow at every free node.
     fn sample_water(&mut self, flow: &Flow, t: f64) {
         for i in 1..self.segments() {
-            self.water[i] = flow.velocity(&self.pos[i], t);
+            self.m.water[i] = flow.velocity(&self.x.pos[i], t);
         }
     }
 
@@ -300,25 +371,31 @@ impl Cable {
     /// As `evaluate`, with the flow of the last sample.
     fn evaluate_held(&mut self) {
         let n = self.segments();
-        for f in self.force.iter_mut() {
+        for f in self.m.force.iter_mut() {
             *f = Vector3::zeros();
         }
         for j in 0..n {
             let (tension, q) = self.segment_tension(
-                &self.pos[j],
-                &self.pos[j + 1],
-                &self.vel[j],
-                &self.vel[j + 1],
+                &self.x.pos[j],
+                &self.x.pos[j + 1],
+                &self.x.vel[j],
+                &self.x.vel[j + 1],
             );
-            self.tension[j] = tension;
-            self.force[j] += q * tension;
-            self.force[j + 1] -= q * tension;
+            self.m.tension[j] = tension;
+            self.m.force[j] += q * tension;
+            self.m.force[j + 1] -= q * tension;
         }
         for i in 1..n {
-            let tangent = (self.pos[i + 1] - self.pos[i - 1]).normalize();
-            self.tangent[i] = tangent;
-            let loads = self.node_loads(&self.pos[i], &self.vel[i], &tangent, 1.0, &self.water[i]);
-            self.force[i] += loads;
+            let tangent = (self.x.pos[i + 1] - self.x.pos[i - 1]).normalize();
+            self.m.tangent[i] = tangent;
+            let loads = self.node_loads(
+                &self.x.pos[i],
+                &self.x.vel[i],
+                &tangent,
+                1.0,
+                &self.m.water[i],
+            );
+            self.m.force[i] += loads;
         }
     }
 
@@ -341,12 +418,12 @@ impl Cable {
         let top_vel = (top_end - top_start) / h;
         self.sample_water(flow, t);
         for k in 0..substeps {
-            self.pos[n] = top_start + top_vel * (k as f64 * dt);
-            self.vel[n] = top_vel;
+            self.x.pos[n] = top_start + top_vel * (k as f64 * dt);
+            self.x.vel[n] = top_vel;
             self.implicit_substep(dt);
         }
-        self.pos[n] = *top_end;
-        self.vel[n] = top_vel;
+        self.x.pos[n] = *top_end;
+        self.x.vel[n] = top_vel;
     }
 
     /// One sub-step of the free nodes, the top node moving at its velocity: with the forces F
@@ -358,70 +435,70 @@ impl Cable {
     fn implicit_substep(&mut self, dt: f64) {
         let n = self.segments();
         self.evaluate_held();
-        let ea = self.props.axial_stiffness;
+        let ea = self.p.props.axial_stiffness;
         for j in 0..n {
-            let d = self.pos[j + 1] - self.pos[j];
+            let d = self.x.pos[j + 1] - self.x.pos[j];
             let len = d.norm();
             let q = d / len;
-            let strain = len / self.l0 - 1.0;
+            let strain = len / self.p.l0 - 1.0;
             let (axial, elastic) = if strain > 0.0 {
-                (ea / self.l0, ea * strain)
+                (ea / self.p.l0, ea * strain)
             } else {
                 (
-                    self.compression_stiffness / self.l0,
-                    self.compression_stiffness * strain,
+                    self.m.compression_stiffness / self.p.l0,
+                    self.m.compression_stiffness * strain,
                 )
             };
             let geometric = elastic.max(0.0) / len;
-            self.segment_direction[j] = q;
-            self.segment_block[j] = Matrix3::identity() * (dt * dt * geometric)
-                + q * q.transpose() * (dt * self.ba / self.l0 + dt * dt * (axial - geometric));
+            self.m.segment_direction[j] = q;
+            self.m.segment_block[j] = Matrix3::identity() * (dt * dt * geometric)
+                + q * q.transpose() * (dt * self.p.ba / self.p.l0 + dt * dt * (axial - geometric));
         }
-        let seabed_rate = self.props.seabed_damping * self.props.diameter * self.l0;
-        let seabed_stiffness = self.props.seabed_stiffness * self.props.diameter * self.l0;
+        let seabed_rate = self.p.props.seabed_damping * self.p.props.diameter * self.p.l0;
+        let seabed_stiffness = self.p.props.seabed_stiffness * self.p.props.diameter * self.p.l0;
         let damping = |s: &Self, j: usize, a: &Vector3<f64>, b: &Vector3<f64>| -> Vector3<f64> {
             // dt·C_j·(a − b) of segment j.
-            let q = s.segment_direction[j];
-            q * (dt * s.ba / s.l0 * q.dot(&(a - b)))
+            let q = s.m.segment_direction[j];
+            q * (dt * s.p.ba / s.p.l0 * q.dot(&(a - b)))
         };
         let singular = Matrix3::from_element(f64::NAN);
         for i in 1..n {
-            let t = self.tangent[i];
-            let v = self.vel[i];
-            let mass = Matrix3::identity() * self.mass_normal
-                + t * t.transpose() * (self.mass_tangential - self.mass_normal);
-            let mut diagonal = mass + self.segment_block[i - 1] + self.segment_block[i];
+            let t = self.m.tangent[i];
+            let v = self.x.vel[i];
+            let mass = Matrix3::identity() * self.p.mass_normal
+                + t * t.transpose() * (self.p.mass_tangential - self.p.mass_normal);
+            let mut diagonal = mass + self.m.segment_block[i - 1] + self.m.segment_block[i];
             let mut rhs = mass * v
-                + self.force[i] * dt
-                + damping(self, i, &v, &self.vel[i + 1])
-                + damping(self, i - 1, &v, &self.vel[i - 1]);
-            let penetration = self.pos[i].z - self.seabed_depth;
+                + self.m.force[i] * dt
+                + damping(self, i, &v, &self.x.vel[i + 1])
+                + damping(self, i - 1, &v, &self.x.vel[i - 1]);
+            let penetration = self.x.pos[i].z - self.p.seabed_depth;
             if penetration > 0.0 {
                 diagonal[(2, 2)] += dt * seabed_rate;
             }
             diagonal[(2, 2)] += dt * dt * seabed_stiffness * smooth_penetration_slope(penetration);
             if i + 1 == n {
                 // The top's velocity over the sub-step is known: its column goes to the right.
-                rhs += self.segment_block[i] * self.vel[n];
+                rhs += self.m.segment_block[i] * self.x.vel[n];
             }
             if i > 1 {
-                let coupling = self.segment_block[i - 1];
-                let s = coupling * self.eliminated_inverse[i - 1];
+                let coupling = self.m.segment_block[i - 1];
+                let s = coupling * self.m.eliminated_inverse[i - 1];
                 diagonal -= s * coupling;
-                rhs += s * self.eliminated_rhs[i - 1];
+                rhs += s * self.m.eliminated_rhs[i - 1];
             }
-            self.eliminated_inverse[i] = diagonal.try_inverse().unwrap_or(singular);
-            self.eliminated_rhs[i] = rhs;
+            self.m.eliminated_inverse[i] = diagonal.try_inverse().unwrap_or(singular);
+            self.m.eliminated_rhs[i] = rhs;
         }
         let mut next = Vector3::zeros();
         for i in (1..n).rev() {
-            let mut rhs = self.eliminated_rhs[i];
+            let mut rhs = self.m.eliminated_rhs[i];
             if i + 1 < n {
-                rhs += self.segment_block[i] * next;
+                rhs += self.m.segment_block[i] * next;
             }
-            next = self.eliminated_inverse[i] * rhs;
-            self.vel[i] = next;
-            self.pos[i] += next * dt;
+            next = self.m.eliminated_inverse[i] * rhs;
+            self.x.vel[i] = next;
+            self.x.pos[i] += next * dt;
         }
     }
 
@@ -429,20 +506,21 @@ impl Cable {
     /// the seabed damper implicit: the static relaxation's dynamics.
     fn explicit_substep(&mut self, dt: f64) {
         let n = self.segments();
-        let seabed_rate = self.props.seabed_damping * self.props.diameter * self.l0;
+        let seabed_rate = self.p.props.seabed_damping * self.p.props.diameter * self.p.l0;
         self.evaluate_held();
         for i in 1..n {
-            let tangent = self.tangent[i];
-            let f = self.force[i];
+            let tangent = self.m.tangent[i];
+            let f = self.m.force[i];
             let ft = tangent * f.dot(&tangent);
-            let mut v =
-                self.vel[i] + (f - ft) * (dt / self.mass_normal) + ft * (dt / self.mass_tangential);
-            if self.pos[i].z > self.seabed_depth {
+            let mut v = self.x.vel[i]
+                + (f - ft) * (dt / self.p.mass_normal)
+                + ft * (dt / self.p.mass_tangential);
+            if self.x.pos[i].z > self.p.seabed_depth {
                 // Implicit seabed damper on the vertical velocity.
-                v.z /= 1.0 + dt * seabed_rate / self.mass_normal;
+                v.z /= 1.0 + dt * seabed_rate / self.p.mass_normal;
             }
-            self.vel[i] = v;
-            self.pos[i] += v * dt;
+            self.x.vel[i] = v;
+            self.x.pos[i] += v * dt;
         }
     }
 
@@ -452,19 +530,19 @@ impl Cable {
         let n = self.segments();
         let mut e = 0.0;
         for i in 1..n {
-            let tangent = (self.pos[i + 1] - self.pos[i - 1]).normalize();
-            let v = self.vel[i];
+            let tangent = (self.x.pos[i + 1] - self.x.pos[i - 1]).normalize();
+            let v = self.x.vel[i];
             let vt = v.dot(&tangent);
             let vn2 = v.norm_squared() - vt * vt;
-            e += 0.5 * (self.mass_normal * vn2 + self.mass_tangential * vt * vt);
-            e -= self.weight * self.l0 * self.pos[i].z;
-            let seabed = self.props.seabed_stiffness * self.props.diameter * self.l0;
-            e += seabed * smooth_penetration_energy(self.pos[i].z - self.seabed_depth);
+            e += 0.5 * (self.p.mass_normal * vn2 + self.p.mass_tangential * vt * vt);
+            e -= self.p.weight * self.p.l0 * self.x.pos[i].z;
+            let seabed = self.p.props.seabed_stiffness * self.p.props.diameter * self.p.l0;
+            e += seabed * smooth_penetration_energy(self.x.pos[i].z - self.p.seabed_depth);
         }
         for j in 0..n {
-            let strain = (self.pos[j + 1] - self.pos[j]).norm() / self.l0 - 1.0;
+            let strain = (self.x.pos[j + 1] - self.x.pos[j]).norm() / self.p.l0 - 1.0;
             if strain > 0.0 {
-                e += 0.5 * self.props.axial_stiffness * strain * strain * self.l0;
+                e += 0.5 * self.p.props.axial_stiffness * strain * strain * self.p.l0;
             }
         }
         e
@@ -483,31 +561,31 @@ impl Cable {
         max_steps: usize,
     ) -> Result<f64, String> {
         let n = self.segments();
-        let top = self.pos[n];
-        let dt = self.max_substep;
-        let node_weight = self.weight * self.l0;
+        let top = self.x.pos[n];
+        let dt = self.p.max_substep;
+        let node_weight = self.p.weight * self.p.l0;
         let mut last_kinetic = 0.0;
         for step in 0..max_steps {
             self.sample_water(flow, t);
-            self.pos[n] = top;
-            self.vel[n] = Vector3::zeros();
+            self.x.pos[n] = top;
+            self.x.vel[n] = Vector3::zeros();
             self.explicit_substep(dt);
-            let kinetic: f64 = self.vel[1..n].iter().map(|v| v.norm_squared()).sum();
+            let kinetic: f64 = self.x.vel[1..n].iter().map(|v| v.norm_squared()).sum();
             if kinetic < last_kinetic {
-                self.vel.iter_mut().for_each(|v| *v = Vector3::zeros());
+                self.x.vel.iter_mut().for_each(|v| *v = Vector3::zeros());
                 last_kinetic = 0.0;
             } else {
                 last_kinetic = kinetic;
             }
             if step % 64 == 0 {
                 self.evaluate(flow, t);
-                let residual = self.force[1..n]
+                let residual = self.m.force[1..n]
                     .iter()
                     .map(|f| f.norm())
                     .fold(0.0, f64::max)
                     / node_weight;
                 if residual < tolerance {
-                    self.vel.iter_mut().for_each(|v| *v = Vector3::zeros());
+                    self.x.vel.iter_mut().for_each(|v| *v = Vector3::zeros());
                     return Ok(residual);
                 }
             }
@@ -520,16 +598,16 @@ impl Cable {
     /// The largest force on a free node at rest, and the root-sum-square of all of them, each
     /// relative to one node's wet weight.
     fn static_residual(&mut self, flow: &Flow, t: f64) -> (f64, f64) {
-        self.vel.iter_mut().for_each(|v| *v = Vector3::zeros());
+        self.x.vel.iter_mut().for_each(|v| *v = Vector3::zeros());
         self.evaluate(flow, t);
         let n = self.segments();
-        let scale = self.weight * self.l0;
-        let largest = self.force[1..n]
+        let scale = self.p.weight * self.p.l0;
+        let largest = self.m.force[1..n]
             .iter()
             .map(|f| f.norm())
             .fold(0.0, f64::max)
             / scale;
-        let rss = self.force[1..n]
+        let rss = self.m.force[1..n]
             .iter()
             .map(|f| f.norm_squared())
             .sum::<f64>()
@@ -551,9 +629,9 @@ impl Cable {
         // with a thousandth of EA in compression removes that; the line's static shape has
         // every segment in tension, so the answer is the same, which the closing solve with
         // the true law checks.
-        self.compression_stiffness = 1e-3 * self.props.axial_stiffness;
+        self.m.compression_stiffness = 1e-3 * self.p.props.axial_stiffness;
         let searched = self.newton(flow, t, tolerance, 50);
-        self.compression_stiffness = 0.0;
+        self.m.compression_stiffness = 0.0;
         if searched.is_some() {
             if let Some(r) = self.newton(flow, t, tolerance, 10) {
                 return Ok(r);
@@ -567,32 +645,32 @@ impl Cable {
     fn newton(&mut self, flow: &Flow, t: f64, tolerance: f64, iterations: usize) -> Option<f64> {
         let n = self.segments();
         let m = n - 1;
-        let eps = 1e-6 * self.l0.max(1.0);
+        let eps = 1e-6 * self.p.l0.max(1.0);
         let mut r0 = vec![Vector3::zeros(); m];
         let mut diag = vec![Matrix3::zeros(); m];
         let mut upper = vec![Matrix3::zeros(); m];
         let mut lower = vec![Matrix3::zeros(); m];
         let mut step = vec![Vector3::zeros(); m];
         let (mut residual, mut rss) = self.static_residual(flow, t);
-        let mu_min = 1e-6 * self.props.axial_stiffness / self.l0;
+        let mu_min = 1e-6 * self.p.props.axial_stiffness / self.p.l0;
         let mut mu = mu_min;
         for _ in 0..iterations {
             if residual < tolerance {
                 return Some(residual);
             }
-            r0.copy_from_slice(&self.force[1..n]);
+            r0.copy_from_slice(&self.m.force[1..n]);
             for colour in 0..3 {
                 for d in 0..3 {
                     for i in (colour..m).step_by(3) {
-                        self.pos[i + 1][d] += eps;
+                        self.x.pos[i + 1][d] += eps;
                     }
                     self.static_residual(flow, t);
                     for i in (colour..m).step_by(3) {
-                        self.pos[i + 1][d] -= eps;
+                        self.x.pos[i + 1][d] -= eps;
                     }
                     // Column d of the blocks that couple each node to the perturbed one.
                     for j in 0..m {
-                        let dr = (self.force[j + 1] - r0[j]) / eps;
+                        let dr = (self.m.force[j + 1] - r0[j]) / eps;
                         if j % 3 == colour {
                             diag[j].set_column(d, &dr);
                         } else if j + 1 < m && (j + 1) % 3 == colour {
@@ -606,7 +684,7 @@ impl Cable {
             // Levenberg–Marquardt: a spring μ from every node to where it is now keeps slack
             // segments' pivots invertible and shortens steps the linearisation does not
             // support; μ grows tenfold after a failed step and shrinks after a good one.
-            let start: Vec<Vector3<f64>> = self.pos[1..n].to_vec();
+            let start: Vec<Vector3<f64>> = self.x.pos[1..n].to_vec();
             let mut improved = false;
             for _ in 0..16 {
                 let mut pivots = diag.clone();
@@ -615,11 +693,11 @@ impl Cable {
                 }
                 if solve_block_tridiagonal(&mut pivots, &upper, &lower, &r0, &mut step) {
                     // J·Δ = −R, each node's move capped at a quarter segment.
-                    let cap = 0.25 * self.l0;
+                    let cap = 0.25 * self.p.l0;
                     for j in 0..m {
                         let d = step[j];
                         let scale = (cap / d.norm()).min(1.0);
-                        self.pos[j + 1] = start[j] - d * scale;
+                        self.x.pos[j + 1] = start[j] - d * scale;
                     }
                     // Newton's direction descends the sum of squares, not the largest term.
                     let (largest, trial) = self.static_residual(flow, t);
@@ -633,7 +711,7 @@ impl Cable {
                 mu *= 10.0;
             }
             if !improved {
-                self.pos[1..n].copy_from_slice(&start);
+                self.x.pos[1..n].copy_from_slice(&start);
                 break;
             }
         }

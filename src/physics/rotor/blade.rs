@@ -8,10 +8,9 @@
 //! direct index.
 
 use crate::physics::polar::Polar;
-use serde::{Deserialize, Serialize};
 
 /// Rotor geometry the element equations need.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RotorGeometry {
     pub blades: usize,
     /// Hub and tip radius [m].
@@ -34,7 +33,7 @@ pub struct Station {
 const GRID_STEP_DEG: f64 = 0.25;
 
 /// One blade element with its own polar on a uniform grid.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct BladeElement {
     /// Radius of the element's midpoint and its width [m].
     pub radius: f64,

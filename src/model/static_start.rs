@@ -10,7 +10,8 @@
 //! and step halving drives it to zero. With `start_at_equilibrium = false` only x is solved, at
 //! `initial_depth` and level attitude.
 
-use crate::model::Simulation;
+use super::loads::motion;
+use super::{attachment, Simulation};
 use crate::physics::body::frames;
 use crate::physics::body::rigid_body::BodyState;
 use nalgebra::{DMatrix, DVector, Vector3};
@@ -23,16 +24,30 @@ const MOMENT_TOLERANCE: f64 = 5.0;
 const CABLE_TOLERANCE: f64 = 1e-7;
 const MAX_ITERATIONS: usize = 60;
 
+impl Simulation {
+    /// Sets each rotor at body state `s` to the spin where its hydrodynamic torque meets the
+    /// generator's, with the wake settled: a rotor that has run long in this state.
+    pub(super) fn balance_rotors(&mut self, s: &BodyState) {
+        self.x.previous_rotor_loads = None;
+        self.m.rotor_loads_now = None;
+        let motion = motion(&self.flow, self.x.time, s);
+        for r in &mut self.rotors {
+            r.balance(&motion);
+        }
+        self.x.wake_clock = 0.0;
+    }
+}
+
 /// A first guess of the body's distance downstream of the anchor: the cable at nine tenths of
 /// its reach.
-pub fn first_guess_x(cable_length: f64, seabed_depth: f64, depth: f64) -> f64 {
+pub(super) fn first_guess_x(cable_length: f64, seabed_depth: f64, depth: f64) -> f64 {
     let drop = seabed_depth - depth;
     0.9 * (cable_length.powi(2) - drop.powi(2)).max(0.0).sqrt()
 }
 
 /// Places the body and cable of `sim` in static equilibrium (see module docs): over x, depth
 /// and pitch when `full`, over x alone at `initial_depth` otherwise.
-pub fn settle(sim: &mut Simulation, full: bool) -> Result<(), String> {
+pub(super) fn settle(sim: &mut Simulation, full: bool) -> Result<(), String> {
     let p = sim.parameters().clone();
     let x0 = first_guess_x(p.cable_length, p.seabed_depth, p.initial_depth);
     // The full pose in polar form about the anchor — range ρ and elevation β of the body —
@@ -137,7 +152,7 @@ fn residual(
     };
     sim.set_body(&body);
     sim.balance_rotors(&body);
-    let top = Simulation::attachment(&body).0;
+    let top = attachment(&body).0;
     let flow = sim.flow().clone();
     let time = sim.time();
     let cable = sim.cable_mut();

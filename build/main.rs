@@ -1,0 +1,256 @@
+//! Generates the FMU interface from `modelDescription/variables.toml`, the one source of the
+//! variables, into OUT_DIR:
+//! - `modelDescription.xml` ([`model_description`]);
+//! - `variables.rs`: the value references, the variable table and each variable's slot, for the
+//!   FMI layer; `values.rs`: the mapping between the slots and the model's parameters and
+//!   inputs; `interface.rs`: the model's `Parameters` and `Inputs` with their `Default` (the
+//!   start values), their declared ranges and enumerations ([`rust_code`]);
+//! - `index.html`, the FMU's documentation, with the frames of `docs/physics.md`
+//!   ([`documentation`]).
+
+mod documentation;
+mod model_description;
+mod rust_code;
+
+use serde::Deserialize;
+use sha2::{Digest, Sha256};
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+
+const TABLE: &str = "modelDescription/variables.toml";
+/// The document that states the frames and sign conventions once.
+const PHYSICS_DOC: &str = "docs/physics.md";
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Table {
+    model: ModelInfo,
+    unit: Vec<Unit>,
+    variable: Vec<Variable>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ModelInfo {
+    model_name: String,
+    model_identifier: String,
+    description: String,
+    author: String,
+    version: String,
+    stop_time: f64,
+    step_size: f64,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Unit {
+    name: String,
+    quantity: String,
+    base: BTreeMap<String, i32>,
+    #[serde(default)]
+    display: Vec<DisplayUnit>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct DisplayUnit {
+    name: String,
+    factor: f64,
+    #[serde(default)]
+    offset: f64,
+}
+
+#[derive(Deserialize, Clone)]
+#[serde(deny_unknown_fields)]
+struct Variable {
+    name: String,
+    vr: u32,
+    #[serde(rename = "type")]
+    ty: String,
+    causality: String,
+    variability: String,
+    initial: Option<String>,
+    start: Option<toml::Value>,
+    unit: Option<String>,
+    display_unit: Option<String>,
+    min: Option<toml::Value>,
+    max: Option<toml::Value>,
+    description: String,
+    #[serde(default)]
+    depends: Vec<String>,
+    /// None: the initial value may depend on every known (the attribute is left out).
+    initial_depends: Option<Vec<String>>,
+    /// A row with `count = n` stands for n variables `name_0`…`name_{n-1}` with value
+    /// references vr…vr+n−1; `{k}` in the description becomes the index and `{f}` the index
+    /// over n − 1.
+    count: Option<u32>,
+    /// The Rust type of an Integer parameter or input in the model (`usize`, `u64` or `i32`,
+    /// the default).
+    rust: Option<String>,
+    /// The values an Integer may take and their names: the model sees an enum.
+    enumeration: Option<Vec<Item>>,
+}
+
+#[derive(Deserialize, Clone)]
+#[serde(deny_unknown_fields)]
+struct Item {
+    name: String,
+    value: i32,
+    description: String,
+}
+
+/// Expands rows with a `count` into their variables.
+fn expand(rows: Vec<Variable>) -> Vec<Variable> {
+    let mut out = Vec::new();
+    for row in rows {
+        match row.count {
+            None => out.push(row),
+            Some(n) => {
+                for k in 0..n {
+                    let mut v = row.clone();
+                    v.name = format!("{}_{k}", row.name);
+                    v.vr = row.vr + k;
+                    let f = if n > 1 {
+                        k as f64 / (n - 1) as f64
+                    } else {
+                        0.0
+                    };
+                    v.description = row
+                        .description
+                        .replace("{k}", &k.to_string())
+                        .replace("{f}", &format!("{}", (f * 1e6).round() / 1e6));
+                    v.count = None;
+                    out.push(v);
+                }
+            }
+        }
+    }
+    out
+}
+
+fn main() {
+    println!("cargo:rerun-if-changed={TABLE}");
+    println!("cargo:rerun-if-changed={PHYSICS_DOC}");
+    println!("cargo:rerun-if-changed=build");
+    let text = std::fs::read_to_string(TABLE).expect("read variable table");
+    let mut table: Table = toml::from_str(&text).expect("parse variable table");
+    table.variable = expand(std::mem::take(&mut table.variable));
+    check(&table);
+    let physics = std::fs::read_to_string(PHYSICS_DOC).expect("read docs/physics.md");
+    let frames = documentation::frames_section(&physics);
+    let guid = guid_of(&text);
+    let out = PathBuf::from(std::env::var("OUT_DIR").unwrap());
+    let write = |name: &str, contents: String| std::fs::write(out.join(name), contents).unwrap();
+    write(
+        "modelDescription.xml",
+        model_description::xml(&table, &guid),
+    );
+    write("variables.rs", rust_code::variables(&table, &guid));
+    write("values.rs", rust_code::values(&table));
+    write("interface.rs", rust_code::interface(&table));
+    write("index.html", documentation::html(&table, &guid, &frames));
+}
+
+/// Rejects a table that would produce an invalid model description or model interface.
+fn check(t: &Table) {
+    let mut vrs = std::collections::HashSet::new();
+    let mut names = std::collections::HashSet::new();
+    for v in &t.variable {
+        assert!(vrs.insert(v.vr), "duplicate value reference {}", v.vr);
+        assert!(names.insert(v.name.clone()), "duplicate name {}", v.name);
+        assert!(
+            ["Real", "Integer", "Boolean", "String"].contains(&v.ty.as_str()),
+            "{}: bad type",
+            v.name
+        );
+        let settable = v.causality == "input" || v.causality == "parameter";
+        let needs_start = settable || v.initial.as_deref() == Some("exact");
+        assert_eq!(
+            needs_start,
+            v.start.is_some(),
+            "{}: start must be given exactly for inputs, parameters and initial=exact",
+            v.name
+        );
+        if settable && v.ty != "Boolean" {
+            assert!(
+                v.min.is_some() && v.max.is_some(),
+                "{}: every Real and Integer input and parameter declares min and max, which the model checks",
+                v.name
+            );
+        }
+        if let Some(r) = &v.rust {
+            assert!(
+                v.ty == "Integer" && settable && ["usize", "u64", "i32"].contains(&r.as_str()),
+                "{}: rust = {r} is for Integer inputs and parameters: usize, u64 or i32",
+                v.name
+            );
+        }
+        if let Some(items) = &v.enumeration {
+            assert!(
+                v.ty == "Integer" && settable,
+                "{}: enumeration of a non-Integer",
+                v.name
+            );
+            // The declared range is exactly the items', without a gap, so that a value the
+            // FMI layer accepts is always one of them.
+            let mut values: Vec<i32> = items.iter().map(|i| i.value).collect();
+            values.sort_unstable();
+            let contiguous = values.windows(2).all(|w| w[1] == w[0] + 1);
+            let as_int = |x: &Option<toml::Value>| x.as_ref().and_then(toml::Value::as_integer);
+            assert!(
+                contiguous
+                    && as_int(&v.min) == values.first().map(|&x| x as i64)
+                    && as_int(&v.max) == values.last().map(|&x| x as i64),
+                "{}: the enumeration's values must run from min to max without a gap",
+                v.name
+            );
+        }
+        if let Some(u) = &v.unit {
+            assert!(
+                t.unit.iter().any(|d| &d.name == u),
+                "{}: unknown unit {u}",
+                v.name
+            );
+        }
+        for d in v.depends.iter().chain(v.initial_depends.iter().flatten()) {
+            assert!(
+                t.variable.iter().any(|w| &w.name == d),
+                "{}: unknown dependency {d}",
+                v.name
+            );
+        }
+    }
+}
+
+/// An RFC 4122-shaped identifier from the SHA-256 of the table text.
+fn guid_of(text: &str) -> String {
+    let h = Sha256::digest(text.as_bytes());
+    let hex: String = h.iter().take(16).map(|b| format!("{b:02x}")).collect();
+    format!(
+        "{{{}-{}-{}-{}-{}}}",
+        &hex[0..8],
+        &hex[8..12],
+        &hex[12..16],
+        &hex[16..20],
+        &hex[20..32]
+    )
+}
+
+/// `s` escaped for XML and HTML text and attributes.
+fn esc(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+/// A start, min or max value as XML or HTML shows it.
+fn num(v: &toml::Value) -> String {
+    match v {
+        toml::Value::Float(f) => format!("{f:?}"),
+        toml::Value::Integer(i) => i.to_string(),
+        toml::Value::Boolean(b) => b.to_string(),
+        toml::Value::String(s) => esc(s),
+        other => panic!("unsupported value {other:?}"),
+    }
+}

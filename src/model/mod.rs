@@ -1,0 +1,578 @@
+//! The assembly: joins the physical parts, evaluates their forces and integrates.
+//!
+//! Data flows one way per derivative evaluation: state → flow field → component forces →
+//! sum → derivatives. Nothing here allocates after [`Simulation::new`].
+//!
+//! The files of this module:
+//! - `mod.rs`: the [`Simulation`], its construction and its stepping;
+//! - `interface.rs`: its [`Parameters`] and [`Inputs`] (generated from the variable table) and
+//!   their validation;
+//! - `layout.rs`: where the parts sit on the body: hubs, cable attachment point, rotor axis;
+//! - `loads.rs`: the sum of the parts' loads on the body;
+//! - `limits.rs`: the sub-step the rotors need, and the checks that end a step which diverged
+//!   or hit the seabed;
+//! - `outputs.rs`: what an engineer reads off the run, [`Outputs`];
+//! - `state.rs`: what an FMU state stores, [`SimulationState`], and the restore from it;
+//! - `static_start.rs`: the static equilibrium the run starts from.
+//!
+//! Like OpenFAST's modules, every part keeps its constants (p), its state (x) and its scratch
+//! (m) apart: the run's constants are shared by its copies, the states are what an FMU state
+//! saves, and the scratch is refilled from them.
+
+mod interface;
+mod layout;
+mod limits;
+mod loads;
+mod outputs;
+mod state;
+mod static_start;
+#[cfg(feature = "testing")]
+mod testing;
+
+pub use interface::{range, GeneratorControl, Inputs, Parameters};
+pub use layout::{attachment, CABLE_ATTACHMENT, HUBS, ROTOR_AXIS_DEPTH};
+pub use limits::HELD_LOAD_REACH;
+pub use outputs::{Outputs, RotorOutputs, CABLE_SHAPE_POINTS};
+pub use state::SimulationState;
+#[cfg(feature = "testing")]
+pub use testing::Options;
+
+use crate::physics::body::added_mass;
+use crate::physics::body::frames;
+use crate::physics::body::hull::{Hull, TANK_DIAMETER, WING_CHORD, WING_SPAN, WING_THICKNESS};
+use crate::physics::body::mass::{DryBody, MassProperties};
+use crate::physics::body::rigid_body::{self, gyroscopic_moment, BodyState, BodyVector};
+use crate::physics::body::tank::BallastTank;
+use crate::physics::body::wrench::Wrench;
+use crate::physics::controller::DepthController;
+use crate::physics::flow::Flow;
+use crate::physics::integrator::rk4;
+use crate::physics::mooring::cable::{Cable, CableParams, CableProperties, CableState};
+use crate::physics::polar::Polar;
+use crate::physics::rotor::fau_20m::{self, FAU_ROTOR, TIP_RADIUS};
+use crate::physics::rotor::generator::torque_gain;
+use crate::physics::rotor::{Rotor, RotorLoads, RotorParams};
+use crate::physics::wing::Wing;
+use nalgebra::{Matrix6, Vector3};
+use serde::{Deserialize, Serialize};
+use std::sync::Arc;
+
+/// A run of the moored turbine.
+#[derive(Clone, Debug)]
+pub struct Simulation {
+    /// The run's constants, shared by its copies.
+    p: Arc<Constants>,
+    inputs: Inputs,
+    /// The undisturbed water: the mean current of the inputs and the start's turbulence field.
+    flow: Flow,
+    rotors: [Rotor; 2],
+    cable: Cable,
+    controller: DepthController,
+    /// The assembly's own state.
+    x: AssemblyState,
+    /// The assembly's caches and buffers.
+    m: AssemblyScratch,
+}
+
+/// What a run is built from and never changes: its parameters and the body's parts.
+#[derive(Debug)]
+struct Constants {
+    parameters: Parameters,
+    dry: DryBody,
+    tank: BallastTank,
+    hull: Hull,
+    wing: Wing,
+    /// The hull's added mass, the part of the mass matrix that no fill changes.
+    added_mass: Matrix6<f64>,
+}
+
+/// The parts of a run of some parameters, before they are given a state.
+struct Parts {
+    constants: Constants,
+    rotors: [RotorParams; 2],
+    cable: CableParams,
+}
+
+/// The assembly's own state: time, the body, the fills, and the clocks and histories of its
+/// coupling scheme.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+struct AssemblyState {
+    time: f64,
+    body: BodyVector,
+    /// Actual fore and aft fill fractions.
+    fills: [f64; 2],
+    /// Time since the dynamic wake was last updated [s].
+    wake_clock: f64,
+    /// The rotors' loads at the start of the previous solver step, for the next step's
+    /// extrapolation; none after a start, a flow-speed jump or a change of what is included.
+    previous_rotor_loads: Option<HeldRotorLoads>,
+}
+
+/// Functions of the state and the constants, kept so that neither the step nor the outputs
+/// compute them twice, and buffers that spare the step an allocation.
+#[derive(Clone, Debug)]
+struct AssemblyScratch {
+    /// The mass properties of the present fills.
+    mass: MassProperties,
+    /// Both rotors' loads at the present state, as the last step left them: the next step
+    /// starts from them and the outputs read them; none after anything changes what they
+    /// depend on.
+    rotor_loads_now: Option<[RotorLoads; 2]>,
+    /// The undisturbed water at the hull's drag points and then the wing's, earth frame,
+    /// sampled once per solver step at its middle for all four RK4 stages: the points move
+    /// millimetres in a step, and the field's own time step is 0.25 s.
+    body_water: Vec<Vector3<f64>>,
+    /// The tests' switches of what is included.
+    #[cfg(feature = "testing")]
+    options: Options,
+}
+
+/// What a solver step holds of the rotors: their summed wrench on the body and each one's
+/// hydrodynamic torque, with the step's length.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+struct HeldRotorLoads {
+    wrench: Wrench,
+    hydro_torque: [f64; 2],
+    dt: f64,
+}
+
+impl HeldRotorLoads {
+    /// The loads extrapolated from `self`, at a step's start, to the middle of that step of
+    /// length `dt`, through the previous step's start: second order in the step, where
+    /// holding the start's loads over the step is first order (`tests/step_accuracy.rs`).
+    fn at_middle(&self, previous: &Option<HeldRotorLoads>, dt: f64) -> HeldRotorLoads {
+        let Some(p) = previous else {
+            return *self;
+        };
+        let f = 0.5 * dt / p.dt;
+        HeldRotorLoads {
+            wrench: self.wrench.extrapolated(&p.wrench, f),
+            hydro_torque: [0, 1]
+                .map(|k| self.hydro_torque[k] + f * (self.hydro_torque[k] - p.hydro_torque[k])),
+            dt,
+        }
+    }
+}
+
+/// The parts a run of `parameters` is made of: the body's, the rotors' and the cable's
+/// constants.
+fn parts(parameters: Parameters) -> Result<Parts, String> {
+    let blade: Arc<[_]> = fau_20m::blade(parameters.blade_elements)?.into();
+    let senses = [parameters.rotor_sense_1, parameters.rotor_sense_2];
+    let rotors = [0, 1].map(|k| RotorParams {
+        blade: blade.clone(),
+        geometry: FAU_ROTOR,
+        hub: HUBS[k],
+        sense: f64::from(senses[k]),
+        gain: torque_gain(TIP_RADIUS),
+    });
+    let cable = CableParams::new(
+        CableProperties::baseline(parameters.cable_length),
+        parameters.cable_segments,
+        parameters.seabed_depth,
+    );
+    let wing = Wing::new(
+        Polar::wing()?,
+        TANK_DIAMETER / 2.0,
+        WING_SPAN,
+        WING_CHORD,
+        WING_THICKNESS,
+    );
+    let constants = Constants {
+        parameters,
+        dry: DryBody::baseline(),
+        tank: BallastTank::baseline(),
+        hull: Hull::baseline(),
+        wing,
+        added_mass: added_mass::hull_added_mass(&Hull::geometry()),
+    };
+    Ok(Parts {
+        constants,
+        rotors,
+        cable,
+    })
+}
+
+impl Simulation {
+    /// A moored turbine at time `start`: in static equilibrium for the start inputs, or at rest
+    /// at `initial_depth`, level and facing the current, with the cable in its static shape.
+    /// When no equilibrium is found for the requested start, the second form is used and the
+    /// reason comes back as a warning next to the simulation.
+    pub fn new(
+        parameters: Parameters,
+        inputs: Inputs,
+        start: f64,
+    ) -> Result<(Self, Option<String>), String> {
+        interface::validate(&parameters, &inputs)?;
+        let Parts {
+            constants,
+            rotors,
+            cable,
+        } = parts(parameters)?;
+        let p = &constants.parameters;
+        let anchor = Vector3::new(0.0, 0.0, p.seabed_depth);
+        let x = if p.internal_cable {
+            static_start::first_guess_x(p.cable_length, p.seabed_depth, p.initial_depth)
+        } else {
+            p.initial_x
+        };
+        let body = BodyState {
+            position: Vector3::new(x, 0.0, p.initial_depth),
+            attitude: frames::attitude(0.0, 0.0, 0.0),
+            velocity: Vector3::zeros(),
+            rate: Vector3::zeros(),
+        };
+        let top = attachment(&body).0;
+        let n = p.cable_segments;
+        let props = CableProperties::baseline(p.cable_length);
+        let nodes = Cable::catenary_shape(&props, &anchor, &top, n)
+            .unwrap_or_else(|| straight_line(&anchor, &top, n));
+        let cable = Cable::with_state(
+            cable,
+            CableState {
+                pos: nodes,
+                vel: vec![Vector3::zeros(); n + 1],
+            },
+        )?;
+        let controller = DepthController::new(p.kp, p.ki);
+        let flow = Flow::sheared(inputs.flow_speed, p.current_shear, p.shear_reference_depth);
+        let state = AssemblyState {
+            time: start,
+            body: body.to_vector(),
+            fills: [inputs.fill_fore, inputs.fill_aft],
+            wake_clock: 0.0,
+            previous_rotor_loads: None,
+        };
+        let mut sim = Simulation::assemble(
+            constants,
+            inputs,
+            flow,
+            rotors.map(Rotor::new),
+            cable,
+            controller,
+            state,
+        );
+        // An external mooring's force is known only from the first step: no static solve, the
+        // body starts where it is put, its rotors balanced in the start flow.
+        let internal = sim.p.parameters.internal_cable;
+        let at_equilibrium = sim.p.parameters.start_at_equilibrium;
+        let warning = if !internal {
+            sim.set_body(&body);
+            sim.balance_rotors(&body);
+            None
+        } else if at_equilibrium {
+            static_start::settle(&mut sim, true).err().map(|why| {
+                format!("{why}; starting at initial_depth, level, with the cable in its static shape instead")
+            })
+        } else {
+            None
+        };
+        if internal && (warning.is_some() || !at_equilibrium) {
+            sim.set_body(&body);
+            static_start::settle(&mut sim, false)?;
+        }
+        let still = sim.start_turbulence()?;
+        sim.start_controller();
+        sim.apply_generator_inputs();
+        let warning = match (warning, still) {
+            (Some(a), Some(b)) => Some(format!("{a}; {b}")),
+            (a, b) => a.or(b),
+        };
+        Ok((sim, warning))
+    }
+
+    /// The simulation of these parts in `state`, with its scratch formed from it.
+    fn assemble(
+        constants: Constants,
+        inputs: Inputs,
+        flow: Flow,
+        rotors: [Rotor; 2],
+        cable: Cable,
+        controller: DepthController,
+        state: AssemblyState,
+    ) -> Simulation {
+        let m = AssemblyScratch {
+            mass: mass_properties(&constants, state.fills),
+            rotor_loads_now: None,
+            body_water: Vec::with_capacity(
+                constants.hull.drag_points().count() + constants.wing.points().len(),
+            ),
+            #[cfg(feature = "testing")]
+            options: Options::ALL,
+        };
+        Simulation {
+            p: Arc::new(constants),
+            inputs,
+            flow,
+            rotors,
+            cable,
+            controller,
+            x: state,
+            m,
+        }
+    }
+
+    /// The controller takes over from the start fills: its integral starts where, at the
+    /// reference depth, its command is their mean. (Matching the command at the start's depth
+    /// error instead would, with the seed's tiny Ki, bury that error in the integral for good:
+    /// the controller would hold the start depth.) Away from the reference the proportional
+    /// part acts at once.
+    fn start_controller(&mut self) {
+        let error = rigid_body::depth(&self.x.body) - self.inputs.depth_ref;
+        let air = 1.0 - 0.5 * (self.x.fills[0] + self.x.fills[1]);
+        let c = &mut self.controller;
+        if self.p.parameters.depth_control {
+            if c.ki > 0.0 {
+                c.x.integral = air / c.ki;
+            }
+            c.x.last = c.command(error);
+        }
+    }
+
+    /// Turbulence joins after the static start, which balances the mean flow: the field is
+    /// generated for the mean speed at the start's rotor axis depth, centred there and frozen
+    /// from the body's start position. Without a mean current at the start there is no speed
+    /// to advect it with: the run goes on without turbulence, and the reason comes back as a
+    /// warning.
+    fn start_turbulence(&mut self) -> Result<Option<String>, String> {
+        let p = &self.p.parameters;
+        if p.turbulence_intensity <= 0.0 {
+            return Ok(None);
+        }
+        let b = self.body();
+        let centre_depth = b.position.z + ROTOR_AXIS_DEPTH;
+        let mean_speed = self.flow.mean_speed(centre_depth);
+        if mean_speed <= 0.0 {
+            return Ok(Some(format!(
+                "turbulence_intensity {} is ignored: the mean current at the start hub depth is 0, so the frozen field has no speed to be advected with",
+                p.turbulence_intensity
+            )));
+        }
+        let spec = crate::physics::flow::turbulence::TurbulenceSpec {
+            intensity: p.turbulence_intensity,
+            seed: p.turbulence_seed,
+            mean_speed,
+            x0: b.position.x,
+            centre_depth,
+        };
+        self.flow.set_turbulence(spec)?;
+        Ok(None)
+    }
+
+    pub fn time(&self) -> f64 {
+        self.x.time
+    }
+
+    pub fn body(&self) -> BodyState {
+        BodyState::from_vector(&self.x.body)
+    }
+
+    /// Puts the body in `body`; what the rotors' loads were is forgotten.
+    fn set_body(&mut self, body: &BodyState) {
+        self.x.body = body.to_vector();
+        self.m.rotor_loads_now = None;
+    }
+
+    pub fn parameters(&self) -> &Parameters {
+        &self.p.parameters
+    }
+
+    pub fn cable(&self) -> &Cable {
+        &self.cable
+    }
+
+    fn cable_mut(&mut self) -> &mut Cable {
+        &mut self.cable
+    }
+
+    pub fn flow(&self) -> &Flow {
+        &self.flow
+    }
+
+    pub fn rotors(&self) -> &[Rotor; 2] {
+        &self.rotors
+    }
+
+    /// New inputs, in force from now on; an error, and nothing changed, for one outside its
+    /// declared range.
+    pub fn set_inputs(&mut self, inputs: Inputs) -> Result<(), String> {
+        inputs.check_ranges()?;
+        // The rotors' loads jump with the current: no trend to extrapolate across.
+        if inputs.flow_speed != self.inputs.flow_speed {
+            self.x.previous_rotor_loads = None;
+            self.m.rotor_loads_now = None;
+        }
+        self.flow.speed = inputs.flow_speed;
+        self.inputs = inputs;
+        if self.p.parameters.pump_rate <= 0.0 {
+            self.pump(0.0);
+        }
+        self.apply_generator_inputs();
+        Ok(())
+    }
+
+    /// With the generators external, their torque is the input from the moment it is set:
+    /// the generator torque, its reaction on the body and the power follow it at once (the
+    /// model description declares them as depending on it).
+    fn apply_generator_inputs(&mut self) {
+        if self.p.parameters.generator_control != GeneratorControl::External {
+            return;
+        }
+        let torques = self.inputs.generator_torques();
+        if self
+            .rotors
+            .iter()
+            .zip(torques)
+            .any(|(r, g)| r.generator_torque() != g)
+        {
+            for (r, g) in self.rotors.iter_mut().zip(torques) {
+                r.set_generator_torque(g);
+            }
+            self.m.rotor_loads_now = None;
+        }
+    }
+
+    /// Moves the actual fills towards the commands over `dt` and updates the mass properties
+    /// when they changed.
+    fn pump(&mut self, dt: f64) {
+        let p = &self.p;
+        let rate = p.parameters.pump_rate;
+        let commands = if p.parameters.depth_control {
+            let error = rigid_body::depth(&self.x.body) - self.inputs.depth_ref;
+            [self.controller.update(error, dt); 2]
+        } else {
+            [self.inputs.fill_fore, self.inputs.fill_aft]
+        };
+        let fills = [0, 1].map(|k| p.tank.pump(self.x.fills[k], commands[k], rate, dt));
+        if fills != self.x.fills {
+            self.x.fills = fills;
+            self.m.mass = mass_properties(p, fills);
+        }
+    }
+
+    /// Integrates over `h` in equal sub-steps no longer than `solver_step`, ending exactly at
+    /// t + h. Each sub-step advances the body by RK4 with the cable's free nodes carried along
+    /// their velocities, then the cable (sub-cycled) with its top moving along the attachment
+    /// point: a partitioned coupling, as an OpenFAST glue code couples MoorDyn. At the step's
+    /// end the dynamic wake takes its quasi-steady update when `wake_interval` has passed, and
+    /// the rotors' loads are evaluated for the next step and the outputs. A non-finite state,
+    /// a diverged motion or the seabed reached is an error after which the simulation cannot
+    /// go on.
+    pub fn advance(&mut self, h: f64) -> Result<(), String> {
+        let n = self.substeps(h)?;
+        let dt = h / n as f64;
+        let rotors_on = self.includes(Part::Rotors);
+        for i in 0..n {
+            let t = self.x.time + i as f64 * dt;
+            self.pump(dt);
+            // The last sub-step ends at exactly t + h, where the next call starts.
+            let end = if i + 1 == n {
+                self.x.time + h
+            } else {
+                self.x.time + (i + 1) as f64 * dt
+            };
+            let start = BodyState::from_vector(&self.x.body);
+            let top_start = attachment(&start).0;
+            // The rotors' loads are held over the step at their value extrapolated to its
+            // middle: they change with the induction state and the spin, both integrated
+            // below, and their iteration-free evaluation is still the dearest force model.
+            let now = match self.m.rotor_loads_now.take() {
+                Some(l) => l,
+                None => self.rotor_loads(t, &start),
+            };
+            let mut wrench = now[0].wrench;
+            wrench += now[1].wrench;
+            let now = HeldRotorLoads {
+                wrench,
+                hydro_torque: [now[0].hydro_torque, now[1].hydro_torque],
+                dt,
+            };
+            let held = now.at_middle(&self.x.previous_rotor_loads, dt);
+            self.x.previous_rotor_loads = Some(now);
+            let spins = [self.rotors[0].spin(), self.rotors[1].spin()];
+            self.hold_body_water(t + 0.5 * dt, &start);
+            let mut x = rk4(
+                |stage, x| {
+                    let s = BodyState::from_vector(x);
+                    let mut w = self.body_loads(stage, &s, stage - t, Some(&self.m.body_water));
+                    w += held.wrench;
+                    w.moment += gyroscopic_moment(&s.rate, &spins);
+                    rigid_body::derivative(&s, &self.m.mass, &w)
+                },
+                t,
+                &self.x.body,
+                dt,
+            );
+            rigid_body::normalise_attitude(&mut x);
+            self.x.body = x;
+            if rotors_on {
+                let external = self.p.parameters.generator_control == GeneratorControl::External;
+                for ((r, q), g) in self
+                    .rotors
+                    .iter_mut()
+                    .zip(held.hydro_torque)
+                    .zip(self.inputs.generator_torques())
+                {
+                    if external {
+                        r.advance_spin_driven(dt, q, g);
+                    } else {
+                        r.advance_spin(dt, q);
+                    }
+                }
+            }
+            if self.includes(Part::Mooring) && self.p.parameters.internal_cable {
+                let top_end = attachment(&BodyState::from_vector(&x)).0;
+                self.cable.advance(dt, &top_start, &top_end, &self.flow, t);
+            }
+            let body = BodyState::from_vector(&self.x.body);
+            self.x.wake_clock += dt;
+            if self.x.wake_clock >= self.p.parameters.wake_interval * (1.0 - 1e-9) && rotors_on {
+                let motion = loads::motion(&self.flow, end, &body);
+                for r in &mut self.rotors {
+                    r.update_wake(&motion, self.x.wake_clock);
+                }
+                self.x.wake_clock = 0.0;
+            }
+            self.m.rotor_loads_now = Some(self.rotor_loads(end, &body));
+        }
+        self.check_step(h, n)?;
+        self.x.time += h;
+        Ok(())
+    }
+}
+
+/// The parts the tests can switch off to isolate one effect (`testing.rs`); in the FMU all are
+/// always included.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Part {
+    HullDrag,
+    Mooring,
+    Wing,
+    Rotors,
+}
+
+#[cfg(not(feature = "testing"))]
+impl Simulation {
+    #[inline(always)]
+    fn includes(&self, _part: Part) -> bool {
+        true
+    }
+}
+
+/// The mass properties of the body of `constants` with its chambers `fills` full.
+fn mass_properties(constants: &Constants, fills: [f64; 2]) -> MassProperties {
+    MassProperties::new(
+        &constants.dry,
+        &constants.tank,
+        fills[0],
+        fills[1],
+        &constants.added_mass,
+    )
+}
+
+/// N + 1 evenly spaced points from `a` to `b`.
+pub fn straight_line(a: &Vector3<f64>, b: &Vector3<f64>, segments: usize) -> Vec<Vector3<f64>> {
+    (0..=segments)
+        .map(|i| a + (b - a) * (i as f64 / segments as f64))
+        .collect()
+}

@@ -1,0 +1,118 @@
+//! What an FMU state stores of a simulation: the state of every part and of the assembly, and
+//! the turbulence field's spec. The constants are rebuilt from the parameters, the field from
+//! its spec and the scratch from the state, so that a restored simulation steps on bit for bit
+//! as the saved one would have.
+
+use super::{mass_properties, parts, AssemblyState, Parts, Simulation};
+use crate::model::interface::{self, Inputs, Parameters};
+use crate::physics::controller::{ControllerState, DepthController};
+use crate::physics::flow::turbulence::TurbulenceSpec;
+use crate::physics::flow::Flow;
+use crate::physics::mooring::cable::{Cable, CableState};
+use crate::physics::rotor::fau_20m::FAU_ROTOR;
+use crate::physics::rotor::{Rotor, RotorState};
+use serde::{Deserialize, Serialize};
+
+/// Everything of a simulation that evolves.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SimulationState {
+    assembly: AssemblyState,
+    rotors: [RotorState; 2],
+    cable: CableState,
+    controller: ControllerState,
+    /// What the start generated the turbulence field for, if it did.
+    turbulence: Option<TurbulenceSpec>,
+}
+
+impl SimulationState {
+    /// An error if this cannot be the state of a simulation of `parameters`: its rotors have
+    /// another number of blade elements, or its cable of segments.
+    pub fn check_fits(&self, parameters: &Parameters) -> Result<(), String> {
+        let elements = FAU_ROTOR.blades * parameters.blade_elements;
+        for r in &self.rotors {
+            r.check_elements(elements)?;
+        }
+        self.cable.check_segments(parameters.cable_segments)
+    }
+}
+
+impl Simulation {
+    /// The state an FMU state stores.
+    pub fn state(&self) -> SimulationState {
+        SimulationState {
+            assembly: self.x.clone(),
+            rotors: [0, 1].map(|k| self.rotors[k].state().clone()),
+            cable: self.cable.state().clone(),
+            controller: self.controller.x,
+            turbulence: self.flow.turbulence().map(|f| f.spec().clone()),
+        }
+    }
+
+    /// The simulation of `parameters` and `inputs` in `state`, which a simulation of the same
+    /// parameters gave; an error if the state does not fit them.
+    pub fn restore(
+        parameters: Parameters,
+        inputs: Inputs,
+        state: SimulationState,
+    ) -> Result<Simulation, String> {
+        interface::validate(&parameters, &inputs)?;
+        let Parts {
+            constants,
+            rotors,
+            cable,
+        } = parts(parameters)?;
+        let [r0, r1] = rotors;
+        let [s0, s1] = state.rotors;
+        let rotors = [Rotor::with_state(r0, s0)?, Rotor::with_state(r1, s1)?];
+        let cable = Cable::with_state(cable, state.cable)?;
+        let p = &constants.parameters;
+        let mut flow = Flow::sheared(inputs.flow_speed, p.current_shear, p.shear_reference_depth);
+        if let Some(spec) = state.turbulence {
+            flow.set_turbulence(spec)?;
+        }
+        let controller = DepthController {
+            x: state.controller,
+            ..DepthController::new(p.kp, p.ki)
+        };
+        Ok(Simulation::assemble(
+            constants,
+            inputs,
+            flow,
+            rotors,
+            cable,
+            controller,
+            state.assembly,
+        ))
+    }
+
+    /// This simulation, of the same parameters as the one that gave `state`, put back into it
+    /// with `inputs`: its constants and, for the same spec, its turbulence field are kept. An
+    /// error, and nothing changed, if the state does not fit.
+    pub fn set_state(&mut self, inputs: Inputs, state: SimulationState) -> Result<(), String> {
+        inputs.check_ranges()?;
+        let [s0, s1] = state.rotors;
+        let rotors = [
+            Rotor::with_state(self.rotors[0].params().clone(), s0)?,
+            Rotor::with_state(self.rotors[1].params().clone(), s1)?,
+        ];
+        let cable = Cable::with_state(self.cable.params().clone(), state.cable)?;
+        let mut flow = self.flow.clone();
+        flow.speed = inputs.flow_speed;
+        let spec = flow.turbulence().map(|f| f.spec());
+        if spec != state.turbulence.as_ref() {
+            match state.turbulence {
+                Some(spec) => flow.set_turbulence(spec)?,
+                None => flow.clear_turbulence(),
+            }
+        }
+        self.m.mass = mass_properties(&self.p, state.assembly.fills);
+        self.m.rotor_loads_now = None;
+        self.rotors = rotors;
+        self.cable = cable;
+        self.flow = flow;
+        self.controller.x = state.controller;
+        self.inputs = inputs;
+        self.x = state.assembly;
+        Ok(())
+    }
+}

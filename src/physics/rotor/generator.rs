@@ -1,0 +1,71 @@
+//! The generator on each rotor and the rotor's spin (seed eq. 2), after the FAU model's
+//! `controller_v2.m` (REFERENCE.md §2): its torque follows the law K·ω·|ω| through a
+//! first-order lag dτ/dt = α(K·ω|ω| − τ), α = 700 1/s, with K = ½ρπR⁵·Cp,max/λ*³ (Cp,max 0.55,
+//! λ* 10.14), efficiency 0.98. The lag's 1.4 ms is far below any solver step, so it is
+//! integrated exactly for the step's end value together with the spin (see
+//! [`Rotor::advance_spin`]). With the generators external, the torque is an input.
+
+use super::{Rotor, RotorLoads, ROTOR_INERTIA};
+use crate::physics::constants::WATER_DENSITY;
+use std::f64::consts::PI;
+
+/// The FAU torque law's design point and the generator's lag rate (REFERENCE.md §2).
+const CP_MAX: f64 = 0.55;
+const TSR_DESIGN: f64 = 10.14;
+pub const GENERATOR_LAG_RATE: f64 = 700.0;
+pub const GENERATOR_EFFICIENCY: f64 = 0.98;
+
+impl RotorLoads {
+    pub fn electrical_power(&self, speed: f64) -> f64 {
+        GENERATOR_EFFICIENCY * self.generator_torque * speed
+    }
+}
+
+/// K = ½ρπR⁵·Cp,max/λ*³: at λ* the law's torque equals the rotor's at Cp,max.
+pub fn torque_gain(tip_radius: f64) -> f64 {
+    0.5 * WATER_DENSITY * PI * tip_radius.powi(5) * CP_MAX / TSR_DESIGN.powi(3)
+}
+
+impl Rotor {
+    /// The generator's braking torque on the rotor, positive in the rotor's sense [N m].
+    pub fn generator_torque(&self) -> f64 {
+        self.x.generator_torque
+    }
+
+    /// Sets the generator's torque from outside, as an external generator control does.
+    pub fn set_generator_torque(&mut self, torque: f64) {
+        self.x.generator_torque = torque;
+    }
+
+    /// Advances the spin over `dt` under `hydro_torque` and a generator torque set from outside
+    /// (positive braking, in the rotor's own sense), which the generator then reports.
+    pub fn advance_spin_driven(&mut self, dt: f64, hydro_torque: f64, generator_torque: f64) {
+        let next = self.x.speed + dt * (hydro_torque - generator_torque) / ROTOR_INERTIA;
+        self.x.azimuth = (self.x.azimuth + 0.5 * dt * (self.x.speed + next)).rem_euclid(2.0 * PI);
+        self.x.generator_torque = generator_torque;
+        self.x.speed = next;
+    }
+
+    /// Advances spin, azimuth and generator torque over `dt` under the hydrodynamic torque
+    /// `hydro_torque`, held. Over the step the lag relaxes the generator torque towards its law
+    /// by the factor e = exp(−α·dt); both are taken at the step's end (implicit), so that
+    /// ω' = ω + dt/J·(Q − e·τ − (1 − e)·K·ω'|ω'|): a quadratic in ω', stable for any step.
+    pub fn advance_spin(&mut self, dt: f64, hydro_torque: f64) {
+        let e = (-GENERATOR_LAG_RATE * dt).exp();
+        let b = self.x.speed + dt * (hydro_torque - e * self.x.generator_torque) / ROTOR_INERTIA;
+        let c = (1.0 - e) * self.p.gain * dt / ROTOR_INERTIA;
+        // ω' = b − c·ω'|ω'|, solved for ω' of the sign of b.
+        let root = |b: f64| {
+            if c == 0.0 {
+                b
+            } else {
+                (-1.0 + (1.0 + 4.0 * c * b).sqrt()) / (2.0 * c)
+            }
+        };
+        let next = b.signum() * root(b.abs());
+        self.x.azimuth = (self.x.azimuth + 0.5 * dt * (self.x.speed + next)).rem_euclid(2.0 * PI);
+        self.x.generator_torque =
+            e * self.x.generator_torque + (1.0 - e) * self.p.gain * next * next.abs();
+        self.x.speed = next;
+    }
+}
