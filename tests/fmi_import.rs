@@ -8,7 +8,7 @@ use fmi::fmi2::Fmi2Res;
 use fmi::traits::FmiImport;
 mod common;
 
-use common::fmu_path;
+use common::packaged_fmu;
 
 fn assert_ok(what: &str, result: Result<Fmi2Res, fmi::fmi2::Fmi2Error>) {
     match result {
@@ -19,12 +19,7 @@ fn assert_ok(what: &str, result: Result<Fmi2Res, fmi::fmi2::Fmi2Error>) {
 
 #[test]
 fn imported_fmu_runs_120_s_and_stays_in_range() {
-    let path = fmu_path();
-    assert!(
-        path.is_file(),
-        "{} is missing: run `cargo xtask fmu` first",
-        path.display()
-    );
+    let path = packaged_fmu();
     let import: Fmi2Import = fmi::import::from_path(&path).expect("import the FMU");
 
     let description = import.model_description();

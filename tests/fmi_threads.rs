@@ -7,7 +7,7 @@ use fmi::fmi2::instance::{CoSimulation, Common};
 use fmi::traits::FmiImport;
 mod common;
 
-use common::fmu_path;
+use common::packaged_fmu;
 
 /// Depth, pitch and power after each of 60 one-second steps at TI 10 % with `seed`.
 fn run(import: &Fmi2Import, seed: i32) -> Vec<[f64; 3]> {
@@ -38,12 +38,7 @@ fn run(import: &Fmi2Import, seed: i32) -> Vec<[f64; 3]> {
 
 #[test]
 fn eight_threads_match_eight_runs_in_turn() {
-    let path = fmu_path();
-    assert!(
-        path.is_file(),
-        "{} is missing: run `cargo xtask fmu` first",
-        path.display()
-    );
+    let path = packaged_fmu();
     let import: Fmi2Import = fmi::import::from_path(&path).expect("import the FMU");
     let seeds: Vec<i32> = (1..=8).collect();
     let serial: Vec<_> = seeds.iter().map(|&s| run(&import, s)).collect();

@@ -4,52 +4,14 @@
 //! `body_dynamics.rs`'s `reaching_the_seabed_stops_the_run_with_the_reason`; through the FMI,
 //! such a stop is fmi2Error and the error state, `tests/call_matrix.rs`.)
 
+use dual_rotor_oct::fmi::values::Values;
 use dual_rotor_oct::model::{Inputs, Outputs, Parameters, Simulation};
 use nalgebra::Vector3;
 
-/// Every scalar output, by name, for the finiteness checks.
-fn scalars(o: &Outputs) -> Vec<(&'static str, f64)> {
-    let mut v = vec![
-        ("depth", o.depth),
-        ("x", o.x),
-        ("y", o.y),
-        ("roll", o.roll),
-        ("pitch", o.pitch),
-        ("yaw", o.yaw),
-        ("velocity_x", o.velocity_x),
-        ("velocity_y", o.velocity_y),
-        ("depth_rate", o.depth_rate),
-        ("net_buoyancy", o.net_buoyancy),
-        ("cable_tension_top", o.cable_tension_top),
-        ("cable_tension_anchor", o.cable_tension_anchor),
-        ("cable_angle_top", o.cable_angle_top),
-        ("anchor_distance", o.anchor_distance),
-    ];
-    for r in &o.rotors {
-        v.extend([
-            ("power", r.power),
-            ("thrust", r.thrust),
-            ("hydro_torque", r.hydro_torque),
-            ("generator_torque", r.generator_torque),
-            ("speed", r.speed),
-            ("tip_speed_ratio", r.tip_speed_ratio),
-            ("cp", r.cp),
-            ("ct", r.ct),
-            ("root_flap", r.root_flap),
-            ("root_edge", r.root_edge),
-        ]);
-    }
-    v.extend(
-        o.cable_shape
-            .iter()
-            .flat_map(|p| p.iter().map(|&c| ("cable_shape", c))),
-    );
-    v
-}
-
+/// Every output finite, by the check fmi2DoStep makes before it stores them.
 fn assert_finite(o: &Outputs, t: f64) {
-    for (name, value) in scalars(o) {
-        assert!(value.is_finite(), "{name} = {value} at t = {t} s");
+    if let Some(name) = Values::non_finite_output(o) {
+        panic!("output {name} is not finite at t = {t} s");
     }
 }
 

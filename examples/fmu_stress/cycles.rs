@@ -152,14 +152,7 @@ fn initialize(instance: &Instance, i: usize, turbulent: bool) -> Result<(), Stri
         "fmi2SetBoolean(start_at_equilibrium)",
         instance.set_boolean(&[vr::START_AT_EQUILIBRIUM], &[turbulent]),
     )?;
-    ok(
-        "fmi2EnterInitializationMode",
-        instance.enter_initialization_mode(),
-    )?;
-    ok(
-        "fmi2ExitInitializationMode",
-        instance.exit_initialization_mode(),
-    )
+    instance.initialize()
 }
 
 /// [`STEPS`] steps from `t`, each followed by a read of every output; returns the end time.

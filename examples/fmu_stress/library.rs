@@ -97,17 +97,14 @@ impl Fmu {
 /// buffers as an importer that keeps a log must do.
 pub type Log = RefCell<Vec<(c_int, String, String)>>;
 
-/// fmi2CallbackLogger with the fixed arguments only and the first variadic one. Stable Rust
-/// cannot define a C-variadic function; on the x86-64 and AArch64 Linux calling conventions a
-/// variadic pointer arrives where the next fixed one would, and this FMU always passes its
-/// text as the one argument of the format "%s" (src/fmi/logger.rs), which is checked here.
+/// The logger, in the fixed form of `variadic_logger`; the format it relies on is checked.
 unsafe extern "C" fn copy_message(
     environment: Fmi2ComponentEnvironment,
     _instance_name: Fmi2String,
     status: c_int,
     category: Fmi2String,
     format: Fmi2String,
-    text: *const c_char,
+    text: Fmi2String,
 ) {
     let copy = |s: *const c_char| CStr::from_ptr(s).to_string_lossy().into_owned();
     // A panic cannot unwind out of an extern "C" function: a mismatch aborts, failing the run.
@@ -118,17 +115,8 @@ unsafe extern "C" fn copy_message(
 
 /// The callbacks for an instance whose messages go to `log`, which must outlive it.
 pub fn callbacks(log: &Log) -> CallbackFunctions {
-    type Fixed = unsafe extern "C" fn(
-        Fmi2ComponentEnvironment,
-        Fmi2String,
-        c_int,
-        Fmi2String,
-        Fmi2String,
-        *const c_char,
-    );
     CallbackFunctions {
-        // SAFETY: see copy_message: the same registers on the platforms this runs on.
-        logger: Some(unsafe { std::mem::transmute::<Fixed, LoggerFn>(copy_message) }),
+        logger: Some(variadic_logger(copy_message)),
         // FMI 2.0 asks for both; as FMPy does, the C library's. This FMU allocates with Rust's
         // allocator and never calls them.
         allocate_memory: Some(libc::calloc),
@@ -200,6 +188,18 @@ impl Instance<'_> {
 
     pub fn exit_initialization_mode(&self) -> c_int {
         unsafe { (self.fmu.exit_initialization_mode)(self.component) }
+    }
+
+    /// fmi2EnterInitializationMode and fmi2ExitInitializationMode, each to return fmi2OK.
+    pub fn initialize(&self) -> Result<(), String> {
+        ok(
+            "fmi2EnterInitializationMode",
+            self.enter_initialization_mode(),
+        )?;
+        ok(
+            "fmi2ExitInitializationMode",
+            self.exit_initialization_mode(),
+        )
     }
 
     pub fn terminate(&self) -> c_int {

@@ -36,14 +36,7 @@ pub fn run(fmu: &Fmu) -> Result<(), String> {
         "fmi2SetReal(turbulence_intensity)",
         instance.set_real(&[vr::TURBULENCE_INTENSITY], &[0.1]),
     )?;
-    ok(
-        "fmi2EnterInitializationMode",
-        instance.enter_initialization_mode(),
-    )?;
-    ok(
-        "fmi2ExitInitializationMode",
-        instance.exit_initialization_mode(),
-    )?;
+    instance.initialize()?;
 
     let outputs = real_outputs();
     let mut values = vec![f64::NAN; outputs.len()];

@@ -40,6 +40,30 @@ pub const FMI2_TERMINATED: c_int = 3;
 pub type LoggerFn =
     unsafe extern "C" fn(Fmi2ComponentEnvironment, Fmi2String, c_int, Fmi2String, Fmi2String, ...);
 
+/// fmi2CallbackLogger with its five fixed arguments and the one variadic argument this FMU
+/// passes, its text through the format "%s" (`logger.rs`): what a test's logger written in
+/// stable Rust, which cannot define a C-variadic function, can be.
+#[cfg(feature = "testing")]
+pub type FixedLogger = unsafe extern "C" fn(
+    Fmi2ComponentEnvironment,
+    Fmi2String,
+    c_int,
+    Fmi2String,
+    Fmi2String,
+    Fmi2String,
+);
+
+/// `logger` as the variadic fmi2CallbackLogger. Sound only where a variadic pointer argument
+/// arrives where the next fixed one would: the x86-64 System V and AArch64 Linux calling
+/// conventions (not Apple's arm64, which puts variadic arguments on the stack), which are
+/// those the tests run on.
+#[cfg(feature = "testing")]
+pub fn variadic_logger(logger: FixedLogger) -> LoggerFn {
+    // SAFETY: the FMU's only call of its logger passes exactly these six arguments, and on
+    // the platforms above they travel in the same registers either way.
+    unsafe { std::mem::transmute::<FixedLogger, LoggerFn>(logger) }
+}
+
 /// fmi2CallbackFunctions.
 #[repr(C)]
 #[derive(Clone, Copy)]

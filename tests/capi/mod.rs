@@ -38,10 +38,7 @@ unsafe fn lossy(s: *const c_char) -> String {
     }
 }
 
-/// The logger. fmi2CallbackLogger is variadic, and stable Rust cannot define a variadic
-/// function; the FMU always calls it with the format "%s" and exactly one string argument,
-/// which the x86-64 System V and AArch64 Linux conventions pass like a sixth fixed argument
-/// (Apple's arm64 convention, which puts variadic arguments on the stack, would not).
+/// The logger, in the fixed form of `variadic_logger`.
 unsafe extern "C" fn capture(
     _env: Fmi2ComponentEnvironment,
     instance: Fmi2String,
@@ -70,18 +67,8 @@ unsafe extern "C" fn capture(
 }
 
 pub fn callbacks() -> CallbackFunctions {
-    type Fixed = unsafe extern "C" fn(
-        Fmi2ComponentEnvironment,
-        Fmi2String,
-        c_int,
-        Fmi2String,
-        Fmi2String,
-        Fmi2String,
-    );
-    // SAFETY: see `capture`: the FMU's only call passes exactly these six arguments.
-    let logger = unsafe { std::mem::transmute::<Fixed, LoggerFn>(capture as Fixed) };
     CallbackFunctions {
-        logger: Some(logger),
+        logger: Some(variadic_logger(capture)),
         allocate_memory: None,
         free_memory: None,
         step_finished: None,
