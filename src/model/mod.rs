@@ -86,11 +86,13 @@ struct Constants {
     added_mass: Matrix6<f64>,
 }
 
-/// The parts of a run of some parameters, before they are given a state.
+/// The parts of a run of some parameters and inputs, before they are given a state.
 struct Parts {
     constants: Constants,
     rotors: [RotorParams; 2],
     cable: CableParams,
+    flow: Flow,
+    controller: DepthController,
 }
 
 /// The assembly's own state: time, the body, the fills, and the clocks and histories of its
@@ -154,9 +156,11 @@ impl HeldRotorLoads {
     }
 }
 
-/// The parts a run of `parameters` is made of: the body's, the rotors' and the cable's
-/// constants.
-fn parts(parameters: Parameters) -> Result<Parts, String> {
+/// The parts a run of `parameters` is made of, with the flow of `inputs`: the body's, the
+/// rotors' and the cable's constants, the mean current and the controller's gains; an error
+/// for parameters or inputs no simulation can be built from.
+fn parts(parameters: Parameters, inputs: &Inputs) -> Result<Parts, String> {
+    interface::validate(&parameters, inputs)?;
     let blade: Arc<[_]> = fau_20m::blade(parameters.blade_elements)?.into();
     let senses = [parameters.rotor_sense_1, parameters.rotor_sense_2];
     let rotors = [0, 1].map(|k| RotorParams {
@@ -178,6 +182,9 @@ fn parts(parameters: Parameters) -> Result<Parts, String> {
         WING_CHORD,
         WING_THICKNESS,
     );
+    let p = &parameters;
+    let flow = Flow::sheared(inputs.flow_speed, p.current_shear, p.shear_reference_depth);
+    let controller = DepthController::new(p.kp, p.ki);
     let constants = Constants {
         parameters,
         dry: DryBody::baseline(),
@@ -190,6 +197,8 @@ fn parts(parameters: Parameters) -> Result<Parts, String> {
         constants,
         rotors,
         cable,
+        flow,
+        controller,
     })
 }
 
@@ -203,12 +212,13 @@ impl Simulation {
         inputs: Inputs,
         start: f64,
     ) -> Result<(Self, Option<String>), String> {
-        interface::validate(&parameters, &inputs)?;
         let Parts {
             constants,
             rotors,
             cable,
-        } = parts(parameters)?;
+            flow,
+            controller,
+        } = parts(parameters, &inputs)?;
         let p = &constants.parameters;
         let anchor = Vector3::new(0.0, 0.0, p.seabed_depth);
         let x = if p.internal_cable {
@@ -234,8 +244,6 @@ impl Simulation {
                 vel: vec![Vector3::zeros(); n + 1],
             },
         )?;
-        let controller = DepthController::new(p.kp, p.ki);
-        let flow = Flow::sheared(inputs.flow_speed, p.current_shear, p.shear_reference_depth);
         let state = AssemblyState {
             time: start,
             body: body.to_vector(),

@@ -4,10 +4,9 @@
 //! as the saved one would have.
 
 use super::{mass_properties, parts, AssemblyState, Parts, Simulation};
-use crate::model::interface::{self, Inputs, Parameters};
-use crate::physics::controller::{ControllerState, DepthController};
+use crate::model::interface::{Inputs, Parameters};
+use crate::physics::controller::ControllerState;
 use crate::physics::flow::turbulence::TurbulenceSpec;
-use crate::physics::flow::Flow;
 use crate::physics::mooring::cable::{Cable, CableState};
 use crate::physics::rotor::fau_20m::FAU_ROTOR;
 use crate::physics::rotor::{Rotor, RotorState};
@@ -55,25 +54,20 @@ impl Simulation {
         inputs: Inputs,
         state: SimulationState,
     ) -> Result<Simulation, String> {
-        interface::validate(&parameters, &inputs)?;
         let Parts {
             constants,
-            rotors,
+            rotors: [r0, r1],
             cable,
-        } = parts(parameters)?;
-        let [r0, r1] = rotors;
+            mut flow,
+            mut controller,
+        } = parts(parameters, &inputs)?;
         let [s0, s1] = state.rotors;
         let rotors = [Rotor::with_state(r0, s0)?, Rotor::with_state(r1, s1)?];
         let cable = Cable::with_state(cable, state.cable)?;
-        let p = &constants.parameters;
-        let mut flow = Flow::sheared(inputs.flow_speed, p.current_shear, p.shear_reference_depth);
         if let Some(spec) = state.turbulence {
             flow.set_turbulence(spec)?;
         }
-        let controller = DepthController {
-            x: state.controller,
-            ..DepthController::new(p.kp, p.ki)
-        };
+        controller.x = state.controller;
         Ok(Simulation::assemble(
             constants,
             inputs,
