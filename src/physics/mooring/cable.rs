@@ -248,6 +248,7 @@ impl Cable {
     }
 
     /// Tension [N] of each segment at the last force evaluation, anchor first.
+    #[cfg(feature = "testing")]
     pub fn tensions(&self) -> &[f64] {
         &self.m.tension
     }
@@ -526,6 +527,7 @@ impl Cable {
 
     /// Kinetic energy of the free nodes with their added mass plus the potential of wet
     /// weight and axial strain [J].
+    #[cfg(feature = "testing")]
     pub fn energy(&self) -> f64 {
         let n = self.segments();
         let mut e = 0.0;
@@ -789,6 +791,7 @@ fn smooth_penetration(p: f64) -> f64 {
 
 /// ∫ smooth_penetration dp from −∞ to p: δ²·(−Li₂(−e^(p/δ))), by its alternating series for
 /// p ≤ 0 and the inversion −Li₂(−e^x) = x²/2 + π²/6 + Li₂(−e^(−x)) above.
+#[cfg(feature = "testing")]
 fn smooth_penetration_energy(p: f64) -> f64 {
     let x = p / SEABED_SMOOTHING;
     let neg_li2_neg_exp = |x: f64| -> f64 {
