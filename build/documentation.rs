@@ -1,36 +1,71 @@
 //! The FMU's documentation/index.html: the model, its frames and sign conventions (the section
-//! of docs/physics.md that states them, so that they are written once), and every variable.
+//! of docs/physics.md that states them), every variable, and the works the model draws on (the
+//! first section of docs/sources.md): each written once, in the document that states it.
 
 use crate::{esc, num, Table};
 use std::fmt::Write as _;
 
-/// The heading of the section of docs/physics.md that states the frames.
-const FRAMES_HEADING: &str = "## Frames and signs";
-
-/// The frames section of docs/physics.md as HTML: its paragraphs and bullet lists, with
-/// `**bold**`, `*italic*` and `` `code` ``, which is all the section uses.
-pub fn frames_section(doc: &str) -> String {
+/// The section of a Markdown document under `heading`, to the next heading of any level, as
+/// HTML: its paragraphs, bullet (`- `) and numbered (`1. `) lists, with `**bold**`, `*italic*`
+/// and `` `code` ``, which is all those sections use; HTML comments are left out.
+pub fn section(doc: &str, name: &str, heading: &str) -> String {
     let start = doc
-        .find(FRAMES_HEADING)
-        .unwrap_or_else(|| panic!("docs/physics.md has no section {FRAMES_HEADING:?}"));
-    let body = &doc[start + FRAMES_HEADING.len()..];
+        .find(heading)
+        .unwrap_or_else(|| panic!("{name} has no section {heading:?}"));
+    let body = &doc[start + heading.len()..];
     let body = &body[..body.find("\n#").unwrap_or(body.len())];
-    // The section runs to the next heading of any level. Blocks are separated by blank lines; a bullet starts at "- " and runs on over the
-    // indented lines below it.
+    let mut text = String::new();
+    let mut rest = body;
+    while let Some(open) = rest.find("<!--") {
+        text.push_str(&rest[..open]);
+        let close = rest[open..]
+            .find("-->")
+            .unwrap_or_else(|| panic!("{name}: an HTML comment that does not close"));
+        rest = &rest[open + close + 3..];
+    }
+    text.push_str(rest);
+    // Blocks are separated by blank lines; a list item runs on over the indented lines below it.
     let mut html = String::new();
-    for block in body.split("\n\n").map(str::trim).filter(|b| !b.is_empty()) {
-        if block.starts_with("- ") {
-            html.push_str("<ul>\n");
-            for item in block.split("\n- ") {
-                let text = item.trim_start_matches("- ");
-                writeln!(html, "<li>{}</li>", inline(&join_lines(text))).unwrap();
+    for block in text.split("\n\n").map(str::trim).filter(|b| !b.is_empty()) {
+        let numbered = block
+            .split_once(". ")
+            .is_some_and(|(n, _)| n.parse::<u32>().is_ok());
+        if block.starts_with("- ") || numbered {
+            let tag = if numbered { "ol" } else { "ul" };
+            writeln!(html, "<{tag}>").unwrap();
+            for item in items(block) {
+                writeln!(html, "<li>{}</li>", inline(&join_lines(item))).unwrap();
             }
-            html.push_str("</ul>\n");
+            writeln!(html, "</{tag}>").unwrap();
         } else {
             writeln!(html, "<p>{}</p>", inline(&join_lines(block))).unwrap();
         }
     }
     html
+}
+
+/// The items of a list block, each without its marker.
+fn items(block: &str) -> Vec<&str> {
+    let mut out = Vec::new();
+    let mut start: Option<usize> = None;
+    let mut offset = 0;
+    for line in block.split_inclusive('\n') {
+        let marker = line.strip_prefix("- ").map(|_| 2).or_else(|| {
+            let (n, _) = line.split_once(". ")?;
+            n.parse::<u32>().ok().map(|_| n.len() + 2)
+        });
+        if let Some(m) = marker {
+            if let Some(s) = start {
+                out.push(block[s..offset].trim());
+            }
+            start = Some(offset + m);
+        }
+        offset += line.len();
+    }
+    if let Some(s) = start {
+        out.push(block[s..].trim());
+    }
+    out
 }
 
 fn join_lines(text: &str) -> String {
@@ -66,7 +101,7 @@ fn inline(text: &str) -> String {
     out
 }
 
-pub fn html(t: &Table, guid: &str, frames: &str) -> String {
+pub fn html(t: &Table, guid: &str, frames: &str, sources: &str) -> String {
     let m = &t.model;
     let mut s = String::new();
     writeln!(
@@ -102,6 +137,8 @@ pub fn html(t: &Table, guid: &str, frames: &str) -> String {
         )
         .unwrap();
     }
-    s.push_str("</table>\n<h2>Sources</h2>\n<ul>\n<li>Mokari, VanZwieten, Tang, Sninsky, <i>Numerical Simulation-Based Performance and Loading Assessment of a Dual-Rotor Ocean Current Turbine Operating in the Florida Straits</i>: Tables 1&ndash;3, equations (1)&ndash;(3).</li>\n<li>Hasankhani, VanZwieten, Tang et al., <i>Modeling and Numerical Simulation of a Buoyancy Controlled Ocean Current Turbine</i>, IMEJ 2021: drag coefficients, cable properties, pump rate.</li>\n<li>Hall &amp; Goupee, <i>Validation of a lumped-mass mooring line model with DeepCwind semisubmersible model test data</i>, Ocean Engineering 104, 2015 (MoorDyn): the cable model.</li>\n<li>Jonkman, NREL/TP-500-41958, 2007, &sect;4.2: the elastic catenary with seabed contact of the static start.</li>\n<li>Newman, <i>Marine Hydrodynamics</i>, 1977, &sect;4.13: strip-theory added mass.</li>\n</ul>\n<p>See <code>docs/physics.md</code> in the source repository for every constant and its source.</p>\n</body></html>\n");
+    s.push_str("</table>\n<h2>Sources</h2>\n");
+    s.push_str(sources);
+    s.push_str("<p>Every figure of the model with its source: <code>docs/sources.md</code> in the source repository.</p>\n</body></html>\n");
     s
 }

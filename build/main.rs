@@ -5,8 +5,8 @@
 //!   FMI layer; `values.rs`: the mapping between the slots and the model's parameters and
 //!   inputs; `interface.rs`: the model's `Parameters` and `Inputs` with their `Default` (the
 //!   start values), their declared ranges and enumerations ([`rust_code`]);
-//! - `index.html`, the FMU's documentation, with the frames of `docs/physics.md`
-//!   ([`documentation`]).
+//! - `index.html`, the FMU's documentation, with the frames of `docs/physics.md` and the works
+//!   of `docs/sources.md` ([`documentation`]).
 
 mod documentation;
 mod model_description;
@@ -18,8 +18,9 @@ use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 const TABLE: &str = "modelDescription/variables.toml";
-/// The document that states the frames and sign conventions once.
+/// The document that states the frames and sign conventions once, and the one of the sources.
 const PHYSICS_DOC: &str = "docs/physics.md";
+const SOURCES_DOC: &str = "docs/sources.md";
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -131,13 +132,15 @@ fn expand(rows: Vec<Variable>) -> Vec<Variable> {
 fn main() {
     println!("cargo:rerun-if-changed={TABLE}");
     println!("cargo:rerun-if-changed={PHYSICS_DOC}");
+    println!("cargo:rerun-if-changed={SOURCES_DOC}");
     println!("cargo:rerun-if-changed=build");
     let text = std::fs::read_to_string(TABLE).expect("read variable table");
     let mut table: Table = toml::from_str(&text).expect("parse variable table");
     table.variable = expand(std::mem::take(&mut table.variable));
     check(&table);
-    let physics = std::fs::read_to_string(PHYSICS_DOC).expect("read docs/physics.md");
-    let frames = documentation::frames_section(&physics);
+    let read = |path: &str| std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{path}: {e}"));
+    let frames = documentation::section(&read(PHYSICS_DOC), PHYSICS_DOC, "## Frames and signs");
+    let sources = documentation::section(&read(SOURCES_DOC), SOURCES_DOC, "## 1. Sources");
     let guid = guid_of(&text);
     let out = PathBuf::from(std::env::var("OUT_DIR").unwrap());
     let write = |name: &str, contents: String| std::fs::write(out.join(name), contents).unwrap();
@@ -148,7 +151,10 @@ fn main() {
     write("variables.rs", rust_code::variables(&table, &guid));
     write("values.rs", rust_code::values(&table));
     write("interface.rs", rust_code::interface(&table));
-    write("index.html", documentation::html(&table, &guid, &frames));
+    write(
+        "index.html",
+        documentation::html(&table, &guid, &frames, &sources),
+    );
 }
 
 /// Rejects a table that would produce an invalid model description or model interface.

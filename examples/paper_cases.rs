@@ -3,7 +3,7 @@
 //!
 //! Table 3: 1.6 m/s, start at the 50/50 static equilibrium, fills stepped at 120 s, 20 min.
 //! Fig. 3: 50/50 fills, flow speed 1.0…2.2 m/s from the start, 20 min. The paper's power is read
-//! as one generator's (REFERENCE.md §1), so it stands next to `power_1`.
+//! as one generator's (docs/sources.md §10), so it stands next to `power_1`.
 
 use dual_rotor_oct::model::{Inputs, Outputs, Parameters, Simulation};
 

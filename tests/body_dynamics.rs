@@ -1,4 +1,4 @@
-//! The free body of the FMU-foundation issue against hand calculations from seed Tables 1–2.
+//! The free body against hand calculations from seed Tables 1–2.
 
 use dual_rotor_oct::model::{Inputs, Options, Parameters, Simulation, ROTOR_AXIS_DEPTH};
 use dual_rotor_oct::physics::body::frames;

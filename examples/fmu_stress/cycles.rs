@@ -32,7 +32,7 @@ use dual_rotor_oct::fmi::variables::{vr, GUID};
 use libc::c_int;
 use std::ptr;
 
-/// The Done-when of the issue: 1000 cycles in one process.
+/// What `cargo xtask stress` promises: 1000 cycles in one process.
 const CYCLES: usize = 1000;
 /// 40 turbulent cycles with the static start: each path of the field and of the full static
 /// solve runs many times, and the field's 20 ms stay a tenth of the budget.

@@ -1,5 +1,4 @@
-"""The seed paper's baseline and closed loop as regression tests (issue: depth control and the
-paper's scenarios). Calibrated constants: the trim volume and the rotors' depth
+"""The seed paper's baseline and closed loop as regression tests. Calibrated constants: the trim volume and the rotors' depth
 (docs/validation.md).
 
 - Open loop, 50/50 fills, 1.6 m/s, no turbulence: settles at 75 +/- 5 m, |pitch| <= 1 deg, power

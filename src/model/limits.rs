@@ -13,7 +13,7 @@ use nalgebra::Vector3;
 /// against it, and its rate of decay, ∂Q/∂ω over the inertia, grows with the flow speed.
 /// CALIBRATED: with the default rotor and 50/50 fills, a sub-step of dt at a steady speed U
 /// stayed stable over 200 s for U·dt up to 0.50 m and diverged, the spin flipping sign every
-/// step, from 0.54 m (U = 5, 5.5, 6, 8, 10 m/s; dt 0.05–0.1 s); 0.35 m keeps a 1.5× margin.
+/// step, from 0.54 m (U = 5, 5.5, 6, 8, 10 m/s; dt 0.05–0.1 s); 0.35 m keeps a margin of 1.4.
 /// At the default 1.6 m/s and TI 10 % it allows 0.19 s, so the default 0.1 s is untouched.
 pub const HELD_LOAD_REACH: f64 = 0.35;
 /// The shortest sub-step [s], `solver_step`'s declared minimum: the accepted ranges of flow

@@ -4,7 +4,7 @@
 //! How the paper's numbers are read. The error is e = z − z_ref with z the depth (positive
 //! down), and the controller's output u is the chambers' **air** fraction, as in the FAU
 //! predecessor model whose depth controller sets the air-fill fraction from e = Z − 75 m
-//! (REFERENCE.md §2): too deep (e > 0) lets air in, so the turbine rises. The water fill each
+//! (docs/sources.md §8): too deep (e > 0) lets air in, so the turbine rises. The water fill each
 //! chamber is commanded is 1 − u. Kp = 150 and Ki = 1e-6 are percent of air fill per metre and
 //! per metre-second, i.e. 1.5 1/m and 1e-8 1/(m·s) as fractions (the FMU's SI values; their
 //! display units show the paper's numbers). With Kp = 150 %/m the output spans its whole range

@@ -68,13 +68,15 @@ pub struct Hull {
 }
 
 /// Displaced volume beyond the bare hull's [m³], spread along the tank so that the centre of
-/// buoyancy stays at the origin. CALIBRATED: the seed gives the masses but not the net buoyancy
-/// (issue 7 names it as an unknown); with the bare hull of Table 2 the net buoyancy at 50/50 is
-/// +121 kN and the baseline (50/50, 1.6 m/s) hangs at 193 m. The two rotors' full thrust
-/// (2 × 383 kN) needs the cable's top steeper, so 19.6 m³ more (+198 kN, net +319 kN) puts the
-/// baseline at the seed's 75 m, with `model::HUB_DEPTH` retrimmed for level pitch. Read it as
-/// sealed volume the bare cylinders leave out (fairings, buoyancy foam, a sealed generator
-/// bore: each nacelle's 4 m bore alone would be 50 m³). See docs/validation.md.
+/// buoyancy stays at the origin. CALIBRATED (docs/sources.md §9): the seed gives the masses but
+/// neither the net buoyancy nor any displaced volume beyond Table 2's dimensions, so the net
+/// buoyancy is left for the model to find; with the bare hull of Table 2 the net buoyancy at
+/// 50/50 is +121 kN and the baseline (50/50, 1.6 m/s) hangs at 193 m. The two rotors' full
+/// thrust (2 × 383 kN) needs the cable's top steeper, so 19.6 m³ more (+198 kN, net +319 kN)
+/// puts the baseline at the seed's 75 m, with `model::layout::ROTOR_AXIS_DEPTH` retrimmed for
+/// level pitch. Read it as sealed volume the bare cylinders leave out (fairings, buoyancy foam,
+/// a sealed generator bore: each nacelle's 4 m bore alone would be 50 m³). See
+/// docs/validation.md.
 pub const BUOYANCY_TRIM_VOLUME: f64 = 19.6;
 /// Tank: 15 m long, 2.2 m bore (Table 2).
 const TANK_LENGTH: f64 = 15.0;

@@ -1,6 +1,6 @@
 //! A seeded, frozen, periodic 3-D turbulence field after Veers (*Three-dimensional wind
 //! simulation*, SAND88-0152, 1988), as TurbSim builds it, with the FAU model's definitions
-//! (REFERENCE.md §2, `turbulence_constants_v3.m`).
+//! (docs/sources.md §7; the FAU model's `turbulence_constants_v3.m`).
 //!
 //! **Intensity.** The FAU TI is the three-component one over the one-hour record,
 //! TI = √(σu² + σv² + σw²)/U, and the field is isotropic, so each component has
@@ -60,9 +60,11 @@
 //! units of the mean speed: the caller multiplies by the local mean speed. Outside the grid the
 //! position is mirrored back into it (reflection at the edges, so the field stays continuous):
 //! far points see a statistically similar but not independent field. Interpolating between
-//! partially coherent nodes lowers the variance between them: at the rotor hub
-//! (y = ±19.1 m, z = z_c + 1.28 m, U_ref 1.6 m/s) the expected TI is 0.945 of the nodes'
-//! (from the spectrum-weighted coherence), 0.930 for seed 1 and 0.907–0.965 over seeds 2–21.
+//! partially coherent nodes lowers the variance between them: at y = ±19.1 m, 1.28 m below the
+//! grid's centre (U_ref 1.6 m/s; where the hubs sat before the rotor axis was trimmed to
+//! 0.57 m, and where `hub_intensity` samples; the hubs now start at the centre's depth), the
+//! expected TI is 0.945 of the nodes' (from the spectrum-weighted coherence), 0.930 for seed 1
+//! and 0.907–0.965 over seeds 2–21.
 //! The field is frozen: it does not evolve as it is carried along, and it repeats after one
 //! hour.
 

@@ -19,18 +19,20 @@
 //! the top tension by 0.7 kN (0.09 %) and the power by 0.55 kW (0.12 %). The static
 //! relaxation keeps the explicit scheme.
 //!
-//! Properties (REFERENCE.md §2, the FAU model mask; seed Table 1): length 607 m, diameter
+//! Properties (docs/sources.md §6: the FAU model mask; seed Table 1): length 607 m, diameter
 //! 0.16 m, 46 kg/m, EA 3.91e8 N, normal Cd 1.5. Other coefficients:
 //! - normal added-mass coefficient 1.0: potential flow about a circular cylinder;
 //! - tangential added mass 0: a smooth cylinder entrains no water along its axis (MoorDyn's
 //!   usual Cat = 0 for wire and cable);
 //! - tangential drag coefficient 0.05 on π·d·l: MoorDyn's documented typical value for a
-//!   smooth line (the FAU model has none);
-//! - internal damping: 50 % of critical for a single segment, BA = 0.5·l·√(EA·μ) (REFERENCE.md
-//!   §3 gives BA = ζ(L/N)√(EA·w)). Calibrated: the FAU mask's "1000" has no stated unit, and a
-//!   segment ratio of 0.5 damps the axial ringing that a real polyester line also dissipates
-//!   while leaving the slow modes that move the body (periods > 10 s) practically undamped;
-//! - seabed: kBot 3e6 Pa/m and cBot 3e5 Pa·s/m over d·l (MoorDyn defaults, REFERENCE.md §3).
+//!   smooth line (the FAU model's tangential drag comes from empirical loading functions
+//!   instead, docs/sources.md §6);
+//! - internal damping: 50 % of critical for a single segment, BA = 0.5·l·√(EA·μ) (MoorDyn's
+//!   form BA = ζ(L/N)√(EA·w)). Calibrated (docs/sources.md §9): the FAU mask's "1000" has no
+//!   stated unit, and a segment ratio of 0.5 damps the axial ringing that a real polyester
+//!   line also dissipates while leaving the slow modes that move the body (periods > 10 s)
+//!   practically undamped;
+//! - seabed: kBot 3e6 Pa/m and cBot 3e5 Pa·s/m over d·l (MoorDyn defaults, docs/sources.md §6).
 
 use super::catenary::{self, CatenaryLine};
 use crate::physics::constants::{GRAVITY, WATER_DENSITY};

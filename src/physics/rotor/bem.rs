@@ -340,7 +340,7 @@ mod tests {
                 best = (l.cp, tsr as f64);
             }
         }
-        // REFERENCE.md §2: this rotor works near Cp 0.49 at a tip-speed ratio near 10.
+        // docs/sources.md §4: this rotor works near Cp 0.49 at a tip-speed ratio near 10.
         assert!(best.0 > 0.44 && best.0 < 0.54, "max Cp {}", best.0);
         assert!(best.1 >= 8.0 && best.1 <= 12.0, "at λ {}", best.1);
     }

@@ -6,7 +6,7 @@
 //!   W_int + τ1·dW_int/dt = W_qs + k·τ1·dW_qs/dt,     W + τ2·dW/dt = W_int,
 //!
 //! τ1 = 1.1/(1 − 1.3·min(ā, 0.5)) · R/V0,  τ2 = (0.39 − 0.26·(r/R)²)·τ1,  k = 0.6
-//! (REFERENCE.md §2, the FAU model's `rotor_forces_20mD_turbulence_v3.m`). ā is the rotor's
+//! (docs/sources.md §5; the FAU model's `rotor_forces_20mD_turbulence_v3.m`). ā is the rotor's
 //! mean axial induction and V0 its mean axial inflow.
 //!
 //! Each filter is advanced by its exact solution for an input held over the update interval
@@ -23,7 +23,7 @@ use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
-/// Øye's k (REFERENCE.md §2).
+/// Øye's k (docs/sources.md §5).
 pub const OYE_K: f64 = 0.6;
 
 /// τ1 [s] for mean axial induction `a_mean`, tip radius `tip` [m] and mean axial inflow `v0`.

@@ -1,4 +1,4 @@
-//! The FAU 20 m rotor blade (REFERENCE.md §2: the single-rotor FAU model's
+//! The FAU 20 m rotor blade (docs/sources.md §4: the single-rotor FAU model's
 //! `rotor_data_for_20m_fx83_varSp_varPi_P2F_GS.mat`, 25 stations of the FX 83-W family with
 //! 3-D-corrected polars over ±180°), shipped in `data/` and compiled into the binary.
 
@@ -8,10 +8,10 @@ use crate::physics::polar::Polar;
 pub const BLADE_CSV: &str = include_str!("../../../data/fau_20m_rotor_blade.csv");
 pub const POLARS_CSV: &str = include_str!("../../../data/fau_20m_rotor_polars.csv");
 
-/// Hub and tip radius of the FAU rotor [m] (REFERENCE.md §2).
+/// Hub and tip radius of the FAU rotor [m] (docs/sources.md §4).
 pub const HUB_RADIUS: f64 = 1.5;
 pub const TIP_RADIUS: f64 = 10.0;
-/// The FAU rotor's geometry for the element equations: three blades (REFERENCE.md §2).
+/// The FAU rotor's geometry for the element equations: three blades (docs/sources.md §4).
 pub const FAU_ROTOR: RotorGeometry = RotorGeometry {
     blades: 3,
     hub: HUB_RADIUS,

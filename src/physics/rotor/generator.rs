@@ -1,5 +1,5 @@
 //! The generator on each rotor and the rotor's spin (seed eq. 2), after the FAU model's
-//! `controller_v2.m` (REFERENCE.md §2): its torque follows the law K·ω·|ω| through a
+//! `controller_v2.m` (docs/sources.md §4): its torque follows the law K·ω·|ω| through a
 //! first-order lag dτ/dt = α(K·ω|ω| − τ), α = 700 1/s, with K = ½ρπR⁵·Cp,max/λ*³ (Cp,max 0.55,
 //! λ* 10.14), efficiency 0.98. The lag's 1.4 ms is far below any solver step, so it is
 //! integrated exactly for the step's end value together with the spin (see
@@ -9,7 +9,7 @@ use super::{Rotor, RotorLoads, ROTOR_INERTIA};
 use crate::physics::constants::WATER_DENSITY;
 use std::f64::consts::PI;
 
-/// The FAU torque law's design point and the generator's lag rate (REFERENCE.md §2).
+/// The FAU torque law's design point and the generator's lag rate (docs/sources.md §4).
 const CP_MAX: f64 = 0.55;
 const TSR_DESIGN: f64 = 10.14;
 pub const GENERATOR_LAG_RATE: f64 = 700.0;
