@@ -13,7 +13,8 @@
 //!   or hit the seabed;
 //! - `outputs.rs`: what an engineer reads off the run, [`Outputs`];
 //! - `state.rs`: what an FMU state stores, [`SimulationState`], and the restore from it;
-//! - `static_start.rs`: the static equilibrium the run starts from.
+//! - `static_start.rs`: the static equilibrium the run starts from;
+//! - `testing.rs` (the `testing` feature, never in the FMU): what only the tests use.
 //!
 //! Like OpenFAST's modules, every part keeps its constants (p), its state (x) and its scratch
 //! (m) apart: the run's constants are shared by its copies, the states are what an FMU state

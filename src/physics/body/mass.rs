@@ -38,8 +38,6 @@ pub struct MassProperties {
     pub matrix: Matrix6<f64>,
     /// Its inverse, formed once per ballast change rather than per derivative evaluation.
     pub inverse: Matrix6<f64>,
-    /// The added-mass part of `matrix`.
-    pub added: Matrix6<f64>,
 }
 
 /// Inertia of a point mass `m` at `r` about the origin.
@@ -89,7 +87,6 @@ impl MassProperties {
             inertia,
             matrix,
             inverse,
-            added: *added,
         }
     }
 }
