@@ -161,6 +161,16 @@ fn main() {
 fn check(t: &Table) {
     let mut vrs = std::collections::HashSet::new();
     let mut names = std::collections::HashSet::new();
+    let mut quantities = std::collections::HashSet::new();
+    for u in &t.unit {
+        // Each unit makes a SimpleType named after its quantity; FMI 2.0 §2.2.3 wants the
+        // type names unique.
+        assert!(
+            quantities.insert(u.quantity.clone()),
+            "two units of quantity {}: their SimpleType names would clash",
+            u.quantity
+        );
+    }
     for v in &t.variable {
         assert!(vrs.insert(v.vr), "duplicate value reference {}", v.vr);
         assert!(names.insert(v.name.clone()), "duplicate name {}", v.name);

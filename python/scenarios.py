@@ -37,7 +37,8 @@ def _steps(interval, step_size, what):
     return n
 
 
-def _set(slave, variable, value):
+def set_value(slave, variable, value):
+    """Sets `variable` (a model description's) to `value` with the setter of its type."""
     ref = [variable.valueReference]
     if variable.type == "Real":
         slave.setReal(ref, [float(value)])
@@ -76,14 +77,14 @@ def run(fmu_path, scenario):
         try:
             slave.setupExperiment(startTime=0.0, stopTime=scenario["stop_time"])
             for name, value in scenario.get("start", {}).items():
-                _set(slave, variables[name], value)
+                set_value(slave, variables[name], value)
             slave.enterInitializationMode()
             slave.exitInitializationMode()
             rows = [[0.0] + list(slave.getReal(refs))]
             for i in range(n):
                 for values in steps.get(i, []):
                     for name, value in values.items():
-                        _set(slave, variables[name], value)
+                        set_value(slave, variables[name], value)
                 slave.doStep(currentCommunicationPoint=i * h, communicationStepSize=h)
                 if (i + 1) % every == 0:
                     rows.append([(i + 1) * h] + list(slave.getReal(refs)))

@@ -271,11 +271,12 @@ fn reaching_the_seabed_stops_the_run_with_the_reason() {
     // rims 1 m above the seabed and heading down at 3 m/s, it gets there within the next second.
     let mut p = Parameters::default();
     p.start_at_equilibrium = false;
-    p.initial_depth = 325.0 - 1.0 - 10.0 - ROTOR_AXIS_DEPTH;
+    p.initial_depth = 200.0;
+    p.seabed_depth = p.initial_depth + ROTOR_AXIS_DEPTH + 10.0 + 1.0;
     let mut still = Inputs::default();
     still.flow_speed = 0.0;
     let (mut sim, _) = Simulation::new(p, still, 0.0).unwrap();
-    assert!((sim.lowest_point() - 324.0).abs() < 1e-9);
+    assert!((sim.lowest_point() - (sim.parameters().seabed_depth - 1.0)).abs() < 1e-9);
     let mut b = sim.body();
     b.velocity = Vector3::new(0.0, 0.0, 3.0);
     sim.place_body(&b);

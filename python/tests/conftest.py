@@ -102,8 +102,7 @@ def log_categories(model_description) -> set[str]:
     return {c.name for c in model_description.logCategories}
 
 
-@pytest.fixture
-def new_slave(model_description, unzipdir):
+def _slaves(model_description, unzipdir):
     """Factory for FMU2Slave objects (instantiated unless told otherwise); all are freed afterwards.
 
     Every slave loads the same extracted library, so instances made here share one loaded copy.
@@ -128,6 +127,17 @@ def new_slave(model_description, unzipdir):
             slave.freeInstance()
         else:
             slave.freeLibrary()
+
+
+@pytest.fixture
+def new_slave(model_description, unzipdir):
+    yield from _slaves(model_description, unzipdir)
+
+
+@pytest.fixture(scope="module")
+def new_slave_module(model_description, unzipdir):
+    """`new_slave` for a module's fixtures: its slaves are freed when the module is done."""
+    yield from _slaves(model_description, unzipdir)
 
 
 def initialize(slave, vr, start_values=None, start_time=0.0):

@@ -39,9 +39,11 @@ def test_cable_segments_outside_range_refused(new_slave, vr, log_categories):
 
 
 def test_cable_shorter_than_the_water_depth_refused_at_initialization(new_slave, vr, log_categories):
+    # Each in its range, together impossible: 500 m of cable from a seabed at 600 m cannot
+    # reach the body at 75 m.
     slave = new_slave("short")
     slave.setupExperiment(startTime=0.0)
-    slave.setReal([vr["cable_length"]], [200.0])
+    slave.setReal([vr["cable_length"], vr["seabed_depth"]], [500.0, 600.0])
     slave.enterInitializationMode()
     before = len(LOG)
     expect_error(slave.exitInitializationMode, "short", log_categories)

@@ -54,3 +54,20 @@ def test_readme_documents_every_variable(model_description):
     names = {v.name for v in model_description.modelVariables}
     names = {name if name in documented else re.sub(r"_\d+$", "_<i>", name) for name in names}
     assert sorted(names - documented) == [], "add these to the variables table of README.md"
+
+
+def test_type_names_are_unique_and_each_variable_gets_its_own_unit(fmu_path):
+    """FMI 2.0 §2.2.3: SimpleType names are unique. Read straight from the XML, since FMPy's
+    reader keeps one type per name and would resolve a variable to the wrong one."""
+    import xml.etree.ElementTree as ET
+
+    with zipfile.ZipFile(fmu_path) as archive:
+        root = ET.fromstring(archive.read("modelDescription.xml"))
+    types = root.findall("TypeDefinitions/SimpleType")
+    names = [t.get("name") for t in types]
+    assert len(names) == len(set(names)), f"SimpleType names used twice: {sorted({n for n in names if names.count(n) > 1})}"
+    unit_of_type = {t.get("name"): t.find("Real").get("unit") for t in types}
+    for v in root.findall("ModelVariables/ScalarVariable"):
+        real = v.find("Real")
+        if real is not None and real.get("declaredType") is not None:
+            assert unit_of_type[real.get("declaredType")] == real.get("unit"), v.get("name")

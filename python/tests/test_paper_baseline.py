@@ -39,11 +39,12 @@ def test_closed_loop_holds_75_m_in_turbulence(fmu_path):
         f"fill {fill.min():.3f}..{fill.max():.3f}, pitch {math.degrees(r['pitch'][late].mean()):+.2f} deg"
     )
     assert np.all(np.abs(depth - 75.0) <= 5.0)
-    # The controller works for it: the fills move, and (pump_rate 0) they follow its command
-    # from the first step on; at t = 0 the chambers still hold the start fills.
+    # The controller works for it: the fills move, and (pump_rate 0) they are its command at
+    # every communication point, t = 0 included, where the start's 0.15 m below depth_ref
+    # already asks for air (the static start itself is solved with the start fills, 0.5).
     assert fill.max() - fill.min() > 0.05
-    assert np.allclose(r["fill_fore_actual"][1:], r["control_command"][1:], atol=1e-12)
-    assert r["fill_fore_actual"][0] == 0.5
+    assert np.array_equal(r["fill_fore_actual"], r["control_command"])
+    assert r["fill_fore_actual"][0] < 0.5
     # Open loop in the same turbulence, the turbine leaves the band.
     open_loop = simulate_fmu(
         str(fmu_path),

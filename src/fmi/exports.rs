@@ -5,7 +5,7 @@
 #![allow(clippy::missing_safety_doc)]
 
 use super::instance::Instance;
-use super::logger::{Logger, CATEGORY_CALLS};
+use super::logger::{echo, Logger, CATEGORY_CALLS};
 use super::snapshot::Snapshot;
 use super::state::{Call, State};
 use super::types::*;
@@ -87,18 +87,6 @@ unsafe fn text<'a>(s: Fmi2String) -> Result<&'a str, &'static str> {
         Err("is a null pointer")
     } else {
         CStr::from_ptr(s).to_str().map_err(|_| "is not UTF-8")
-    }
-}
-
-/// At most this many characters of a string the importer passed are repeated in a message:
-/// enough to recognise it, while a 100 kB argument does not make a 100 kB log line.
-const ECHO_CHARS: usize = 80;
-
-/// `s` quoted for a message, cut after ECHO_CHARS characters with its full length noted.
-fn echo(s: &str) -> String {
-    match s.char_indices().nth(ECHO_CHARS) {
-        None => format!("{s:?}"),
-        Some((cut, _)) => format!("{:?}... ({} bytes)", &s[..cut], s.len()),
     }
 }
 

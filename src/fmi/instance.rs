@@ -16,11 +16,15 @@ pub struct Instance {
     pub core: Core,
 }
 
-/// How far a communication point may stray from the instance's time, or a step's end beyond
-/// stopTime: accumulated rounding of the importer's time, never a real step. (FMPy's master
-/// treats times within a relative 1e-9 as equal, so it may ask for exactly that much more.)
-fn time_tolerance(t: f64) -> f64 {
-    1e-9 * t.abs().max(1.0)
+/// How far a communication point may stray from the instance's time `t`, or a step `h`'s end
+/// beyond stopTime `t`: the rounding of a master's time, never a real step. Sixteen units in
+/// the last place of `t` cover a master that forms its times as t0 + n·h where another adds
+/// its steps (at a Unix-epoch start time, 1.7e9 s, that is 4 µs; at 1200 s, 4e-12 s); 1e-9 of
+/// the step covers a master that takes times within a relative 1e-9 as equal (FMPy) and so
+/// ends a step that much past stopTime.
+fn time_tolerance(t: f64, h: f64) -> f64 {
+    let a = t.abs();
+    16.0 * (a.next_up() - a) + 1e-9 * h
 }
 
 /// The longest communication step accepted [s]: one day. The model runs at 2000 to 3000 times
@@ -283,7 +287,7 @@ impl Instance {
             .as_mut()
             .expect("StepComplete has a simulation");
         let now = sim.time();
-        if !t.is_finite() || (t - now).abs() > time_tolerance(now) {
+        if !t.is_finite() || (t - now).abs() > time_tolerance(now, h) {
             return Err(format!(
                 "currentCommunicationPoint {t} does not match the instance time {now}"
             ));
@@ -291,12 +295,15 @@ impl Instance {
         // FMI 2.0 §2.1.6, fmi2SetupExperiment: "if the environment tries to compute past
         // stopTime the FMU has to return fmi2Status = fmi2Error".
         if let Some(stop) = self.core.stop_time {
-            if now + h > stop + time_tolerance(stop) {
+            if t + h > stop + time_tolerance(stop, h) {
                 return Err(format!(
-                    "communicationStepSize {h} s from {now} s would pass the stopTime {stop} s set by fmi2SetupExperiment"
+                    "communicationStepSize {h} s from {t} s would pass the stopTime {stop} s set by fmi2SetupExperiment"
                 ));
             }
         }
+        // Refused before anything moves: a step that would run for hours.
+        sim.substeps(h)?;
+        sim.set_time(t);
         if let Err(e) = sim.advance(h) {
             self.core.state = State::Error;
             return Err(e);

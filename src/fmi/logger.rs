@@ -10,9 +10,30 @@ pub const CATEGORY_ERROR: &str = "logStatusError";
 pub const CATEGORY_FATAL: &str = "logStatusFatal";
 pub const CATEGORY_CALLS: &str = "logCalls";
 
+/// At most this many characters of a string the importer passed are repeated in a message:
+/// enough to recognise it, while a 100 kB argument does not make a 100 kB log line.
+const ECHO_CHARS: usize = 80;
+
+/// `s` cut after ECHO_CHARS characters, and what was cut off: "... (N bytes)" or nothing.
+fn cut(s: &str) -> (&str, String) {
+    match s.char_indices().nth(ECHO_CHARS) {
+        None => (s, String::new()),
+        Some((at, _)) => (&s[..at], format!("... ({} bytes)", s.len())),
+    }
+}
+
+/// `s` quoted for a message, cut after ECHO_CHARS characters with its full length noted.
+pub fn echo(s: &str) -> String {
+    let (shown, rest) = cut(s);
+    format!("{shown:?}{rest}")
+}
+
 pub struct Logger {
     callbacks: CallbackFunctions,
+    /// The name the importer gave, passed back as the callback's instanceName, and as it
+    /// leads every message: cut, so that a long name does not lengthen every line.
     instance_name: CString,
+    shown_name: String,
     /// One flag per entry of LOG_CATEGORIES.
     enabled: [bool; LOG_CATEGORIES.len()],
 }
@@ -28,14 +49,14 @@ impl Logger {
         let mut logger = Logger {
             callbacks,
             instance_name: c_string(instance_name),
+            shown_name: {
+                let (shown, rest) = cut(instance_name);
+                format!("{shown}{rest}")
+            },
             enabled: [true; LOG_CATEGORIES.len()],
         };
         logger.set_category(CATEGORY_CALLS, logging_on);
         logger
-    }
-
-    pub fn instance_name(&self) -> &str {
-        self.instance_name.to_str().unwrap_or("?")
     }
 
     fn category_index(name: &str) -> Option<usize> {
@@ -70,7 +91,7 @@ impl Logger {
             return;
         };
         let category = c_string(category);
-        let text = c_string(&format!("[{}] {}", self.instance_name(), message));
+        let text = c_string(&format!("[{}] {}", self.shown_name, message));
         // SAFETY: the importer handed us this callback for the lifetime of the instance; all
         // strings are NUL-terminated and outlive the call, and the format consumes one string.
         unsafe {

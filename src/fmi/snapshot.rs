@@ -204,13 +204,24 @@ impl Snapshot {
             )),
             _ => Ok(()),
         }?;
-        // Every input and parameter within its declared range: a `solver_step` of 1e-300
-        // would stall the next step.
+        // Every input and parameter within its declared range (a `solver_step` of 1e-300
+        // would stall the next step), as strictly as fmi2Set checks them; every output
+        // finite, as fmi2DoStep stores them, or not yet computed (NaN) while there is no
+        // simulation.
         for (i, v) in VARIABLES.iter().enumerate() {
+            let x = self.values.get(i);
+            if v.causality == Causality::Output {
+                if !(x.is_finite() || (x.is_nan() && self.simulation.is_none())) {
+                    return Err(format!(
+                        "corrupt FMU state payload: output {} = {x} is not a value it can take",
+                        v.name
+                    ));
+                }
+                continue;
+            }
             if !matches!(v.causality, Causality::Input | Causality::Parameter) {
                 continue;
             }
-            let x = self.values.get(i);
             let typed = match v.ty {
                 VarType::Integer => x.fract() == 0.0,
                 VarType::Boolean => x == 0.0 || x == 1.0,
@@ -254,6 +265,7 @@ mod tests {
         let mut core = Core::new();
         let (mut sim, _) = Simulation::new(parameters, Inputs::default(), 0.0).unwrap();
         sim.advance(seconds).unwrap();
+        core.values.store_outputs(&sim.outputs());
         core.simulation = Some(sim);
         core.state = State::StepComplete;
         core.dirty = false;

@@ -21,6 +21,12 @@ pub const HELD_LOAD_REACH: f64 = 0.35;
 /// could, and it would stall the step.
 const MIN_SUBSTEP: f64 = 1e-5;
 
+/// The most sub-steps one step takes: a day at the default `solver_step` of 0.1 s, 30 to 45 s
+/// of wall time at the default resolution (docs/performance.md), during which the step cannot
+/// be interrupted. A step that needs more, from a short `solver_step` or a fast flow, is
+/// refused before it starts.
+pub const MAX_SUBSTEPS: usize = 864_000;
+
 /// Bounds past which the motion counts as diverged. Body speed: this many times the fastest
 /// water it meets (at least 10 m/s); the unmoored body drifts with the current at its speed,
 /// and no case of `tests/physical_limits.rs` moves it faster than that.
@@ -35,8 +41,9 @@ impl Simulation {
     /// The number of equal sub-steps of a step `h`: none longer than `solver_step`, nor, in
     /// fast flow, than keeps the rotors' spin stable under their held loads (see
     /// [`HELD_LOAD_REACH`]), the flow being its mean at the body's depth raised by three
-    /// standard deviations of the turbulence's u-component.
-    pub(super) fn substeps(&self, h: f64) -> Result<usize, String> {
+    /// standard deviations of the turbulence's u-component; an error, before anything moved,
+    /// for more than [`MAX_SUBSTEPS`].
+    pub fn substeps(&self, h: f64) -> Result<usize, String> {
         let p = &self.p.parameters;
         let sigma_u = p.turbulence_intensity / 3f64.sqrt();
         let depth = rigid_body::depth(&self.x.body);
@@ -48,7 +55,15 @@ impl Simulation {
                 self.flow.mean_speed(depth)
             ));
         }
-        Ok((h / limit * (1.0 - 1e-12)).ceil().max(1.0) as usize)
+        let n = (h / limit * (1.0 - 1e-12)).ceil().max(1.0);
+        if n > MAX_SUBSTEPS as f64 {
+            return Err(format!(
+                "a step of {h} s needs {n:.3e} solver sub-steps of {limit:.3e} s (solver_step {} s, or less in fast flow), more than the {MAX_SUBSTEPS} one step takes (a day at the default 0.1 s, about half a minute of wall time): take steps of at most {:.6e} s, or a longer solver_step",
+                p.solver_step,
+                MAX_SUBSTEPS as f64 * limit
+            ));
+        }
+        Ok(n as usize)
     }
 
     /// After a step of `h` in `n` sub-steps from the present time: an error if the state is no

@@ -32,7 +32,7 @@ mod testing;
 
 pub use interface::{range, GeneratorControl, Inputs, Parameters};
 pub use layout::{attachment, CABLE_ATTACHMENT, HUBS, ROTOR_AXIS_DEPTH};
-pub use limits::HELD_LOAD_REACH;
+pub use limits::{HELD_LOAD_REACH, MAX_SUBSTEPS};
 pub use outputs::{Outputs, RotorOutputs, CABLE_SHAPE_POINTS};
 pub use state::SimulationState;
 #[cfg(feature = "testing")]
@@ -271,17 +271,26 @@ impl Simulation {
             None
         } else if at_equilibrium {
             static_start::settle(&mut sim, true).err().map(|why| {
-                format!("{why}; starting at initial_depth, level, with the cable in its static shape instead")
+                format!(
+                    "no static equilibrium of the moored turbine found for the start inputs ({why}); the run starts instead at initial_depth ({} m), level, at the x where the horizontal forces balance",
+                    sim.p.parameters.initial_depth
+                )
             })
         } else {
             None
         };
         if internal && (warning.is_some() || !at_equilibrium) {
             sim.set_body(&body);
-            static_start::settle(&mut sim, false)?;
+            static_start::settle(&mut sim, false).map_err(|why| {
+                format!(
+                    "no static balance of the moored turbine at initial_depth ({} m), level: {why}",
+                    sim.p.parameters.initial_depth
+                )
+            })?;
         }
         let still = sim.start_turbulence()?;
         sim.start_controller();
+        sim.fill_instantly();
         sim.apply_generator_inputs();
         let warning = match (warning, still) {
             (Some(a), Some(b)) => Some(format!("{a}; {b}")),
@@ -372,6 +381,12 @@ impl Simulation {
         self.x.time
     }
 
+    /// The master's time, which the FMI layer has checked to be within rounding of this one,
+    /// becomes this one: so that the two never drift apart, however each forms its sums.
+    pub fn set_time(&mut self, t: f64) {
+        self.x.time = t;
+    }
+
     pub fn body(&self) -> BodyState {
         BodyState::from_vector(&self.x.body)
     }
@@ -413,11 +428,18 @@ impl Simulation {
         }
         self.flow.speed = inputs.flow_speed;
         self.inputs = inputs;
+        self.fill_instantly();
+        self.apply_generator_inputs();
+        Ok(())
+    }
+
+    /// With instant pumps (`pump_rate` 0) the fills are the commands of the present state and
+    /// inputs, at a communication point as within a step: set at the end of every step and
+    /// with every input, so that what a master reads never depends on whether it set something.
+    fn fill_instantly(&mut self) {
         if self.p.parameters.pump_rate <= 0.0 {
             self.pump(0.0);
         }
-        self.apply_generator_inputs();
-        Ok(())
     }
 
     /// With the generators external, their torque is the input from the moment it is set:
@@ -546,6 +568,7 @@ impl Simulation {
         }
         self.check_step(h, n)?;
         self.x.time += h;
+        self.fill_instantly();
         Ok(())
     }
 }

@@ -128,13 +128,31 @@ pub(super) fn settle(sim: &mut Simulation, full: bool) -> Result<(), String> {
     }
     // Leave the simulation at the best pose found, and say why it is not an equilibrium.
     residual(sim, pose(&u), full)?;
+    let (x, depth, pitch) = pose(&u);
     Err(format!(
-        "no static equilibrium of the moored turbine found (residual {:?} N / N m at x = {:.1} m, depth {:.1} m, pitch {:.2}°)",
-        r.as_slice(),
-        pose(&u).0,
-        pose(&u).1,
-        pose(&u).2.to_degrees()
+        "Newton's method stopped at x = {x:.1} m, depth {depth:.1} m, pitch {:.2}° with {}",
+        pitch.to_degrees(),
+        unbalanced(r.as_slice())
     ))
+}
+
+/// The loads a residual leaves unbalanced, by name and unit: the net horizontal force, and
+/// with the full pose the vertical force and the pitch moment.
+fn unbalanced(r: &[f64]) -> String {
+    if r.iter().any(|v| !v.is_finite()) {
+        return "loads that are not finite numbers there (the trial pose is outside what the models can take)".into();
+    }
+    let names = [
+        ("horizontal force", "N"),
+        ("vertical force", "N"),
+        ("pitch moment", "N m"),
+    ];
+    let parts: Vec<String> = r
+        .iter()
+        .zip(names)
+        .map(|(v, (what, unit))| format!("{what} {v:.4e} {unit}"))
+        .collect();
+    format!("{} unbalanced", parts.join(", "))
 }
 
 /// Sets the body at rest at (x, 0, depth) with pitch θ, settles the cable, and returns the
@@ -171,4 +189,42 @@ fn residual(
     } else {
         DVector::from_vec(vec![f.x])
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{Inputs, Parameters};
+
+    #[test]
+    fn an_unbalanced_residual_is_named_and_a_non_finite_one_said_in_words() {
+        assert_eq!(
+            unbalanced(&[1234.5]),
+            "horizontal force 1.2345e3 N unbalanced"
+        );
+        let full = unbalanced(&[1.0, -2.0, 3.0]);
+        assert!(full.contains("vertical force -2.0000e0 N") && full.contains("pitch moment"));
+        let nan = unbalanced(&[f64::NAN, 1.0, 2.0]);
+        assert!(!nan.contains("NaN") && nan.contains("not finite"), "{nan}");
+    }
+
+    #[test]
+    fn the_fallback_warning_says_what_failed_and_where_the_run_starts() {
+        // In still water the buoyant turbine would float up on a slack cable: no equilibrium.
+        let still = Inputs {
+            flow_speed: 0.0,
+            ..Inputs::default()
+        };
+        let (_, warning) = Simulation::new(Parameters::default(), still, 0.0).unwrap();
+        let w = warning.expect("no equilibrium in still water");
+        assert!(
+            w.starts_with("no static equilibrium of the moored turbine found"),
+            "{w}"
+        );
+        assert!(
+            w.contains("the run starts instead at initial_depth (75 m), level"),
+            "{w}"
+        );
+        assert!(!w.contains('[') && !w.contains("NaN"), "{w}");
+    }
 }

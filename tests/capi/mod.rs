@@ -84,12 +84,20 @@ pub fn take_log(instance: &str) -> Vec<Message> {
         .unwrap_or_default()
 }
 
+/// How a message shows the instance's name: whole, or its first 80 characters and its length.
+fn shown_name(instance: &str) -> String {
+    match instance.char_indices().nth(80) {
+        None => instance.to_string(),
+        Some((at, _)) => format!("{}... ({} bytes)", &instance[..at], instance.len()),
+    }
+}
+
 /// Asserts that the log of `instance` since the last `take_log` holds a message of `status`
 /// that carries the instance name and contains every one of `words`; returns the messages.
 #[track_caller]
 pub fn expect_logged(instance: &str, status: Status, words: &[&str]) -> Vec<Message> {
     let messages = take_log(instance);
-    let prefix = format!("[{instance}]");
+    let prefix = format!("[{}]", shown_name(instance));
     let found = messages.iter().any(|m| {
         m.status == status as c_int
             && m.text.starts_with(&prefix)
@@ -193,22 +201,21 @@ pub fn start(inst: Fmi2Component) {
     }
 }
 
-/// Ballast tanks full, the seabed at 86 m, half a metre below the rotor tips at the start
-/// depth of 75 m, on a 20 m cable, without the static start (there is no equilibrium that
-/// heavy): the turbine sinks onto the seabed in about 4 s, and the fmi2DoStep that finds it
-/// there fails with fmi2Error, which puts the instance in the Error state. Returns the
-/// instance time, where that failed step began.
+/// Ballast tanks full, in still water, the seabed at 150 m and the body started 0.8 m above
+/// it without the static start: its rotor rims reach 10 m below the shafts, so the first
+/// fmi2DoStep finds them on the seabed and fails with fmi2Error, which puts the instance in
+/// the Error state. Returns the instance time, where that failed step began.
 pub fn sink(inst: Fmi2Component) -> f64 {
     set_cheap(inst);
     unsafe {
         let vrs = [
             vr_of("fill_fore"),
             vr_of("fill_aft"),
+            vr_of("flow_speed"),
             vr_of("initial_depth"),
             vr_of("seabed_depth"),
-            vr_of("cable_length"),
         ];
-        let values = [1.0, 1.0, 75.0, 86.0, 20.0];
+        let values = [1.0, 1.0, 0.0, 149.2, 150.0];
         ok(fmi2SetReal(inst, vrs.as_ptr(), 5, values.as_ptr()));
         let eq = vr_of("start_at_equilibrium");
         ok(fmi2SetBoolean(inst, &eq, 1, &FMI2_FALSE));
