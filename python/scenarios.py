@@ -50,7 +50,7 @@ def set_value(slave, variable, value):
         raise ValueError(f"{variable.name}: a {variable.type} cannot be set by a scenario")
 
 
-def run(fmu_path, scenario):
+def run(fmu_path, scenario, instance_name="reference"):
     """Runs one scenario; returns (the recorded names, time first, and the rows of values)."""
     with tempfile.TemporaryDirectory(prefix="reference_") as tmp:
         unzipdir = extract(str(fmu_path), unzipdir=tmp)
@@ -71,7 +71,7 @@ def run(fmu_path, scenario):
             guid=md.guid,
             unzipDirectory=unzipdir,
             modelIdentifier=md.coSimulation.modelIdentifier,
-            instanceName="reference",
+            instanceName=instance_name,
         )
         slave.instantiate()
         try:

@@ -1,18 +1,13 @@
-//! `cargo xtask demo`: build the FMU and simulate the default scenario with FMPy.
+//! `cargo xtask demo`: the main job. Sets up the runtime venv (FMPy, NumPy, Matplotlib; no
+//! libclang, which only the tests need), builds the FMU and runs `python/demo.py` on it with the
+//! arguments as they are given: it checks them and says how to use it when one is wrong.
 
-use crate::{python_on_fmu, target_dir, Result};
+use crate::{run_python, setup::Needs, target_dir, Result};
+use std::ffi::OsString;
 
-/// `starts` are NAME=VALUE start values for the FMU's inputs and parameters.
-pub fn run(starts: &[String]) -> Result {
-    if let Some(bad) = starts.iter().find(|s| !s.contains('=')) {
-        return Err(format!(
-            "demo arguments are NAME=VALUE start values, got {bad:?}"
-        ));
-    }
-    let out = target_dir().join("demo");
-    let mut args = vec!["--out".into(), out.into_os_string()];
-    for s in starts {
-        args.extend(["--start".into(), s.into()]);
-    }
-    python_on_fmu("demo.py", args)
+pub fn run(args: &[String]) -> Result {
+    // The default output folder first, so that an --out of the user's comes after and wins.
+    let mut all: Vec<OsString> = vec!["--out".into(), target_dir().join("demo").into()];
+    all.extend(args.iter().map(OsString::from));
+    run_python(Needs::Running, "demo.py", all)
 }

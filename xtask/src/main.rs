@@ -24,9 +24,11 @@ const USAGE: &str = "usage: cargo xtask <command>
 
 commands:
   fmu     build the release library and package target/fmu/DualRotorOCT.fmu
-  setup   install libclang if needed and create the Python venv .venv
-  demo    setup + fmu, then simulate the default scenario into target/demo/;
-          NAME=VALUE arguments set start values (e.g. turbulence_intensity=0.1)
+  setup   install libclang if needed and create the Python venv .venv with everything
+  demo    the runtime venv (FMPy, NumPy, Matplotlib) + fmu, then the default scenario into
+          target/demo/: the depth controller in 10 % turbulence, depth_ref 75 -> 65 m at 400 s.
+          NAME=VALUE sets a start value, NAME=T:V,T:V an input from time T, --stop-time S,
+          --out DIR; `demo --help` says more
   test    setup + fmu, then cargo test --workspace and pytest python/tests
   stress  fmu, then 1000 instance cycles of its binary under valgrind (no leak, no invalid
           access) and a 24-hour soak with turbulence (finite outputs, flat memory);
@@ -36,7 +38,7 @@ commands:
   paper   setup + fmu, then the seed paper's cases (Table 3, Fig. 3, Fig. 4, slides) through
           FMPy into target/paper/; rewrites the generated blocks of docs/validation.md
   reference
-          setup + fmu, then python/reference.py: rewrites the reference results
+          the runtime venv + fmu, then python/reference.py: rewrites the reference results
           tests/reference/<name>_out.csv of the scenarios in tests/reference/scenarios.toml
           (NAME arguments: only those scenarios)
   sweep   setup + fmu, then python/sweep.py: the Cartesian product of the given values on a
@@ -48,7 +50,7 @@ fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let result = match args.first().map(String::as_str) {
         Some("fmu") => fmu::run().map(|path| println!("{}", path.display())),
-        Some("setup") => setup::run(),
+        Some("setup") => setup::run(setup::Needs::Developing),
         Some("demo") => demo::run(&args[1..]),
         Some("test") => test::run(),
         Some("stress") => stress::run(),
@@ -102,10 +104,19 @@ pub fn section(title: &str) {
     println!("\n== {title}");
 }
 
-/// Sets up the machine, builds the FMU and runs `python/<script> --fmu <the FMU> <args>` with
-/// the venv's interpreter, headless (Matplotlib never tries to open a display).
+/// [`run_python`] with everything the project's Python side needs.
 pub fn python_on_fmu<S: AsRef<OsStr>>(script: &str, args: impl IntoIterator<Item = S>) -> Result {
-    setup::run()?;
+    run_python(setup::Needs::Developing, script, args)
+}
+
+/// Sets up the machine for `needs`, builds the FMU and runs `python/<script> --fmu <the FMU>
+/// <args>` with the venv's interpreter, headless (Matplotlib never tries to open a display).
+pub fn run_python<S: AsRef<OsStr>>(
+    needs: setup::Needs,
+    script: &str,
+    args: impl IntoIterator<Item = S>,
+) -> Result {
+    setup::run(needs)?;
     let fmu = fmu::run()?;
     exec(
         Command::new(setup::venv_python())

@@ -3,8 +3,8 @@
 //! (`python/reference.py`), which `python/tests/test_reference.py` compares every later build
 //! against. `names` limits it to those scenarios.
 
-use crate::{python_on_fmu, Result};
+use crate::{run_python, setup::Needs, Result};
 
 pub fn run(names: &[String]) -> Result {
-    python_on_fmu("reference.py", names)
+    run_python(Needs::Running, "reference.py", names)
 }

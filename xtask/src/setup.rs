@@ -1,19 +1,49 @@
-//! `cargo xtask setup`: make a fresh machine ready, idempotently.
+//! `cargo xtask setup`: make a fresh machine ready, idempotently, for what is asked of it.
 //!
-//! - libclang: the `fmi` crate (a dev-dependency used by tests/fmi_import.rs) depends on
-//!   `fmi-sys`, whose build script runs bindgen, which loads libclang at build time.
-//! - `.venv`: the Python environment for the demo and the FMPy tests, from
-//!   `python/requirements.txt`; a stamp file skips the install while the requirements are
-//!   unchanged.
+//! - [`Needs::Running`] (the demo, the reference results): `.venv` with the runtime set of
+//!   `python/requirements-run.txt` (FMPy, NumPy, Matplotlib), nothing else.
+//! - [`Needs::Developing`] (the tests, the paper's cases, the sweeps, the benchmarks): `.venv`
+//!   with all of `python/requirements.txt`, and libclang: the `fmi` crate (a dev-dependency used
+//!   by tests/fmi_import.rs) depends on `fmi-sys`, whose build script runs bindgen, which loads
+//!   libclang at build time.
+//!
+//! A stamp file per set skips the install while its requirements are unchanged.
 
 use crate::{exec, root, Result};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-pub fn run() -> Result {
-    ensure_libclang()?;
-    ensure_venv()?;
-    Ok(())
+/// What a task asks of the machine.
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub enum Needs {
+    Running,
+    Developing,
+}
+
+impl Needs {
+    /// The requirements file, the modules that show it installed, and its stamp.
+    fn requirements(self) -> (&'static str, &'static str, &'static str) {
+        match self {
+            Needs::Running => (
+                "python/requirements-run.txt",
+                "import fmpy, numpy, matplotlib",
+                "requirements-run.stamp",
+            ),
+            Needs::Developing => (
+                "python/requirements.txt",
+                "import fmpy, numpy, matplotlib, pytest, moorpy, neuralfoil, libcosimpy, moordyn, \
+                 pythonfmu, dask.distributed, pyarrow, tqdm",
+                "requirements.stamp",
+            ),
+        }
+    }
+}
+
+pub fn run(needs: Needs) -> Result {
+    if needs == Needs::Developing {
+        ensure_libclang()?;
+    }
+    ensure_venv(needs)
 }
 
 /// The venv's interpreter.
@@ -132,10 +162,18 @@ fn libclang_in(dir: &Path) -> Option<PathBuf> {
         })
 }
 
-fn ensure_venv() -> Result {
-    let requirements_path = root().join("python/requirements.txt");
-    let requirements = std::fs::read_to_string(&requirements_path)
-        .map_err(|e| format!("cannot read {}: {e}", requirements_path.display()))?;
+fn ensure_venv(needs: Needs) -> Result {
+    let (file, imports, stamp_name) = needs.requirements();
+    let requirements_path = root().join(file);
+    // The stamp holds every file the set reads: a change to the runtime set reinstalls both.
+    let mut requirements = String::new();
+    for path in [
+        root().join("python/requirements-run.txt"),
+        requirements_path.clone(),
+    ] {
+        requirements += &std::fs::read_to_string(&path)
+            .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    }
     let venv = root().join(".venv");
     let python = venv_python();
     if !python.exists() {
@@ -143,11 +181,11 @@ fn ensure_venv() -> Result {
         exec(Command::new(&base).args(["-m", "venv"]).arg(&venv))
             .map_err(|e| format!("{e}; Python 3.11 with the venv module is required (set PYTHON to use another interpreter)"))?;
     }
-    let stamp = venv.join("requirements.stamp");
+    let stamp = venv.join(stamp_name);
     if std::fs::read_to_string(&stamp).ok().as_deref() == Some(requirements.as_str())
-        && imports_ok(&python)
+        && imports_ok(&python, imports)
     {
-        eprintln!("xtask: .venv is up to date");
+        eprintln!("xtask: .venv is up to date for {file}");
         return Ok(());
     }
     exec(
@@ -167,13 +205,9 @@ fn ensure_venv() -> Result {
 }
 
 /// A cheap check that the stamped venv still works (its base interpreter may have moved).
-fn imports_ok(python: &Path) -> bool {
+fn imports_ok(python: &Path, imports: &str) -> bool {
     Command::new(python)
-        .args([
-            "-c",
-            "import fmpy, numpy, matplotlib, pytest, moorpy, neuralfoil, libcosimpy, moordyn, pythonfmu, \
-             dask.distributed, pyarrow, tqdm",
-        ])
+        .args(["-c", imports])
         .output()
         .map(|out| out.status.success())
         .unwrap_or(false)

@@ -4,7 +4,7 @@ use crate::{all_ok, cargo, exec, root, setup, Result};
 use std::process::Command;
 
 pub fn run() -> Result {
-    setup::run()?;
+    setup::run(setup::Needs::Developing)?;
     // tests/fmi_import.rs and python/tests both load target/fmu/DualRotorOCT.fmu.
     let fmu = crate::fmu::run()?;
     eprintln!("xtask: FMU at {}", fmu.display());
