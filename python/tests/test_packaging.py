@@ -46,14 +46,15 @@ def test_version_and_platform(new_slave):
     assert slave.fmi2GetTypesPlatform() == b"default"
 
 
-def test_readme_documents_every_variable(model_description):
-    """README.md's variable table is a hand-kept copy of variables.toml; the elements of an array
-    such as `cable_x_0` .. `cable_x_10` are documented once as `cable_x_<i>`."""
-    readme = (ROOT / "README.md").read_text()
-    documented = set(re.findall(r"^\| `([^`]+)` \|", readme, flags=re.MULTILINE))
+def test_docs_document_every_variable(model_description):
+    """docs/variables.md's table is a hand-kept reader's copy of variables.toml; the elements of
+    an array such as `cable_x_0` .. `cable_x_10` are documented once as `cable_x_<i>`."""
+    table = (ROOT / "docs" / "variables.md").read_text()
+    documented = set(re.findall(r"^\| `([^`]+)` \|", table, flags=re.MULTILINE))
     names = {v.name for v in model_description.modelVariables}
     names = {name if name in documented else re.sub(r"_\d+$", "_<i>", name) for name in names}
-    assert sorted(names - documented) == [], "add these to the variables table of README.md"
+    assert sorted(names - documented) == [], "add these to the variables table of docs/variables.md"
+    assert sorted(documented - names - {re.sub(r"_\d+$", "_<i>", n) for n in names}) == [], "variables that are gone"
 
 
 def test_type_names_are_unique_and_each_variable_gets_its_own_unit(fmu_path):
