@@ -235,8 +235,7 @@ impl Simulation {
         };
         let top = attachment(&body).0;
         let n = p.cable_segments;
-        let props = CableProperties::baseline(p.cable_length);
-        let nodes = Cable::catenary_shape(&props, &anchor, &top, n)
+        let nodes = Cable::catenary_shape(cable.properties(), &anchor, &top, n)
             .unwrap_or_else(|| straight_line(&anchor, &top, n));
         let cable = Cable::with_state(
             cable,

@@ -162,6 +162,10 @@ struct CableScratch {
 }
 
 impl CableParams {
+    pub fn properties(&self) -> &CableProperties {
+        &self.props
+    }
+
     /// The constants of a cable of `props` in `segments` segments, anchored on a seabed at
     /// `seabed_depth`.
     pub fn new(props: CableProperties, segments: usize, seabed_depth: f64) -> Self {
