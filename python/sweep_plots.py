@@ -1,5 +1,6 @@
-"""The summary plots of a sweep (python/sweep.py): final depth and mean power against flow speed,
-one line per combination of the other swept values, the seeds' spread around it."""
+"""The summary plots of a sweep (python/sweep.py): final depth and mean power (over the window of
+the statistics) against flow speed, one line per combination of the other swept values, the seeds'
+spread around it."""
 
 import matplotlib
 
@@ -10,14 +11,17 @@ import numpy as np  # noqa: E402
 
 # Swept columns that are not a line of their own: the x axis, and the seeds each line spreads over.
 NOT_GROUPS = {"flow_speed", "seed"}
+# The statuses of the cases that ran to the end (a warning's run went on) and so have results.
+RAN = {"ok", "warning"}
 
 
 def groups(rows, swept):
-    """The ok rows by their values of the swept columns other than flow speed and seed."""
+    """The rows of cases that ran by their values of the swept columns other than flow speed and
+    seed."""
     keys = [c for c in swept if c not in NOT_GROUPS]
     result = {}
     for row in rows:
-        if row["status"] == "ok":
+        if row["status"] in RAN:
             label = ", ".join(f"{k} {row[k]:g}" for k in keys)
             result.setdefault(label, []).append(row)
     return result
@@ -37,9 +41,11 @@ def by_speed(rows, column, factor):
 
 def plot(rows, swept, out):
     """DIR/final_depth.png and DIR/power_curve.png; bars span the lowest to the highest seed."""
+    window = sorted({row["stats_from"] for row in rows if row["status"] in RAN})
+    since = f"from t = {window[0]:g} s to the end" if len(window) == 1 else "over the window of each case"
     panels = [
         ("final_depth", 1.0, "final depth [m]", "Final depth over fills and flow speeds", "final_depth.png"),
-        ("mean_power", 1e-3, "mean power [kW]", "Power curve: mean power over the run", "power_curve.png"),
+        ("mean_power", 1e-3, "mean power [kW]", f"Power curve: mean power {since}", "power_curve.png"),
     ]
     for column, factor, label, title, name in panels:
         fig, ax = plt.subplots(figsize=(7, 4.5))
