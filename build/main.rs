@@ -5,8 +5,10 @@
 //!   FMI layer; `values.rs`: the mapping between the slots and the model's parameters and
 //!   inputs; `interface.rs`: the model's `Parameters` and `Inputs` with their `Default` (the
 //!   start values), their declared ranges and enumerations ([`rust_code`]);
-//! - `index.html`, the FMU's documentation, with the frames of `docs/physics.md` and the works
-//!   of `docs/sources.md` ([`documentation`]).
+//! - `index.html`, the FMU's manual: the text of `docs/fmu_manual.md` with the figure
+//!   `documentation/frames.svg`, the frames of `docs/physics.md`, the variables grouped by part
+//!   and the works of `docs/sources.md` ([`documentation`]). The other files of
+//!   `documentation/` go into the FMU beside it (`cargo xtask fmu`).
 
 mod documentation;
 mod model_description;
@@ -21,6 +23,8 @@ const TABLE: &str = "modelDescription/variables.toml";
 /// The document that states the frames and sign conventions once, and the one of the sources.
 const PHYSICS_DOC: &str = "docs/physics.md";
 const SOURCES_DOC: &str = "docs/sources.md";
+/// The hand-written files the FMU's documentation/ holds beside the generated index.html.
+const DOCUMENTATION_DIR: &str = "documentation";
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -133,14 +137,27 @@ fn main() {
     println!("cargo:rerun-if-changed={TABLE}");
     println!("cargo:rerun-if-changed={PHYSICS_DOC}");
     println!("cargo:rerun-if-changed={SOURCES_DOC}");
+    println!("cargo:rerun-if-changed={}", documentation::MANUAL_DOC);
+    println!("cargo:rerun-if-changed={DOCUMENTATION_DIR}");
     println!("cargo:rerun-if-changed=build");
     let text = std::fs::read_to_string(TABLE).expect("read variable table");
     let mut table: Table = toml::from_str(&text).expect("parse variable table");
     table.variable = expand(std::mem::take(&mut table.variable));
     check(&table);
     let read = |path: &str| std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{path}: {e}"));
-    let frames = documentation::section(&read(PHYSICS_DOC), PHYSICS_DOC, "## Frames and signs");
-    let sources = documentation::section(&read(SOURCES_DOC), SOURCES_DOC, "## 1. Sources");
+    let physics = read(PHYSICS_DOC);
+    let sources = read(SOURCES_DOC);
+    let manual = read(documentation::MANUAL_DOC);
+    let figure = read(documentation::FIGURE);
+    let mut files: Vec<String> = std::fs::read_dir(DOCUMENTATION_DIR)
+        .unwrap_or_else(|e| panic!("{DOCUMENTATION_DIR}: {e}"))
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    files.sort();
+    assert!(
+        !files.iter().any(|f| f == "index.html"),
+        "{DOCUMENTATION_DIR}/index.html would clash with the generated one"
+    );
     let guid = guid_of(&text);
     let out = PathBuf::from(std::env::var("OUT_DIR").unwrap());
     let write = |name: &str, contents: String| std::fs::write(out.join(name), contents).unwrap();
@@ -151,10 +168,17 @@ fn main() {
     write("variables.rs", rust_code::variables(&table, &guid));
     write("values.rs", rust_code::values(&table));
     write("interface.rs", rust_code::interface(&table));
-    write(
-        "index.html",
-        documentation::html(&table, &guid, &frames, &sources),
-    );
+    let index = documentation::html(&documentation::Inputs {
+        table: &table,
+        guid: &guid,
+        manual: &manual,
+        frames: documentation::section(&physics, PHYSICS_DOC, "## Frames and signs"),
+        sources: documentation::section(&sources, SOURCES_DOC, "## 1. Sources"),
+        figure: &figure,
+        files: &files,
+        log_categories: &model_description::LOG_CATEGORIES,
+    });
+    write("index.html", index);
 }
 
 /// Rejects a table that would produce an invalid model description or model interface.

@@ -1,13 +1,15 @@
 //! `cargo xtask fmu`: build the release cdylib and zip it with its model description.
 
-use crate::{cargo, exec, target_dir, Result};
+use crate::{cargo, exec, root, target_dir, Result};
 use dual_rotor_oct::fmi::variables::{DOCUMENTATION_HTML, MODEL_DESCRIPTION_XML, MODEL_IDENTIFIER};
 use std::io::Write;
 use std::path::PathBuf;
 use zip::write::SimpleFileOptions;
 
-/// The hand-written coupling guide, linked from the generated index.html.
-const COUPLING_HTML: &[u8] = include_bytes!("../../documentation/coupling.html");
+/// The hand-written files of the FMU's documentation/ beside the generated index.html (the
+/// coupling guide, the frames figure): every file of this directory goes in, as the build
+/// script, which checks index.html's links against the same directory, expects.
+const DOCUMENTATION_DIR: &str = "documentation";
 
 /// Builds the FMU and returns its path.
 pub fn run() -> Result<PathBuf> {
@@ -19,18 +21,18 @@ pub fn run() -> Result<PathBuf> {
     let dir = target_dir().join("fmu");
     std::fs::create_dir_all(&dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
     let path = dir.join(format!("{MODEL_IDENTIFIER}.fmu"));
-    let entries: [(String, &[u8]); 4] = [
+    let mut entries: Vec<(String, Vec<u8>)> = vec![
         (
             "modelDescription.xml".into(),
-            MODEL_DESCRIPTION_XML.as_bytes(),
+            MODEL_DESCRIPTION_XML.as_bytes().to_vec(),
         ),
-        (format!("binaries/linux64/{MODEL_IDENTIFIER}.so"), &binary),
+        (format!("binaries/linux64/{MODEL_IDENTIFIER}.so"), binary),
         (
             "documentation/index.html".into(),
-            DOCUMENTATION_HTML.as_bytes(),
+            DOCUMENTATION_HTML.as_bytes().to_vec(),
         ),
-        ("documentation/coupling.html".into(), COUPLING_HTML),
     ];
+    entries.extend(documentation_files()?);
     // Written to a temporary name and renamed, so a reader never sees a half-written FMU; the
     // name is per process because two builds may package at the same time.
     let partial = dir.join(format!(
@@ -44,7 +46,34 @@ pub fn run() -> Result<PathBuf> {
     Ok(path)
 }
 
-fn write_zip(path: &PathBuf, entries: &[(String, &[u8])]) -> zip::result::ZipResult<()> {
+/// The files of documentation/, sorted by name, as the FMU's documentation/ holds them.
+fn documentation_files() -> Result<Vec<(String, Vec<u8>)>> {
+    let dir = root().join(DOCUMENTATION_DIR);
+    let listing =
+        std::fs::read_dir(&dir).map_err(|e| format!("cannot read {}: {e}", dir.display()))?;
+    let mut files = Vec::new();
+    for entry in listing {
+        let entry = entry.map_err(|e| format!("cannot read {}: {e}", dir.display()))?;
+        let path = entry.path();
+        if !path.is_file() {
+            return Err(format!(
+                "{}: documentation/ holds files only",
+                path.display()
+            ));
+        }
+        let name = entry.file_name().to_string_lossy().into_owned();
+        if name == "index.html" {
+            return Err(format!("{}: index.html is generated", path.display()));
+        }
+        let data =
+            std::fs::read(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+        files.push((format!("documentation/{name}"), data));
+    }
+    files.sort();
+    Ok(files)
+}
+
+fn write_zip(path: &PathBuf, entries: &[(String, Vec<u8>)]) -> zip::result::ZipResult<()> {
     let mut zip = zip::ZipWriter::new(std::fs::File::create(path)?);
     let options = SimpleFileOptions::default()
         .compression_method(zip::CompressionMethod::Deflated)
