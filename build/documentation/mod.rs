@@ -15,8 +15,8 @@ mod variables;
 
 use crate::{esc, Table};
 use page::Page;
-use style::STYLE;
 use std::fmt::Write as _;
+use style::STYLE;
 
 /// The section of a Markdown document under `heading`, to the next heading of any level, as
 /// Markdown.

@@ -81,7 +81,13 @@ impl<'a> Page<'a> {
     /// `text`, Markdown of the subset `docs/fmu_manual.md` describes, as HTML into `out`;
     /// `source` names it in messages. A level-1 heading is the document's title and is left
     /// out, and so are HTML comments.
-    pub(super) fn markdown(&mut self, out: &mut String, text: &str, source: &str, directive: &mut Directive) {
+    pub(super) fn markdown(
+        &mut self,
+        out: &mut String,
+        text: &str,
+        source: &str,
+        directive: &mut Directive,
+    ) {
         let text = strip_comments(text, source);
         let lines: Vec<&str> = text.lines().collect();
         let mut i = 0;
