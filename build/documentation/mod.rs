@@ -10,13 +10,11 @@
 //! first column of a manual table (headed "variable") that the table does not define.
 
 mod page;
-mod style;
 mod variables;
 
 use crate::{esc, Table};
 use page::Page;
 use std::fmt::Write as _;
-use style::STYLE;
 
 /// The section of a Markdown document under `heading`, to the next heading of any level, as
 /// Markdown.
@@ -47,6 +45,8 @@ pub struct Inputs<'a> {
 
 pub const MANUAL_DOC: &str = "docs/fmu_manual.md";
 pub const FIGURE: &str = "documentation/frames.svg";
+/// The style sheet index.html and coupling.html share, a file of the FMU's documentation/.
+const STYLESHEET: &str = "manual.css";
 
 pub fn html(inp: &Inputs) -> String {
     let t = inp.table;
@@ -80,6 +80,7 @@ pub fn html(inp: &Inputs) -> String {
         other => panic!("{MANUAL_DOC}: unknown directive {{{{{other}}}}}"),
     });
     page.link("coupling.html", "the contents");
+    page.link(STYLESHEET, "the page's head");
     page.check_links(inp.files);
 
     let m = &t.model;
@@ -88,7 +89,7 @@ pub fn html(inp: &Inputs) -> String {
         s,
         "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\
          <meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\
-         <title>{0}: manual</title>\n<style>{STYLE}</style></head><body>\n<div class=\"page\">",
+         <title>{0}: manual</title>\n<link rel=\"stylesheet\" href=\"{STYLESHEET}\"></head><body>\n<div class=\"page\">",
         esc(&m.model_name)
     )
     .unwrap();
