@@ -91,7 +91,8 @@ def typed(variable, text):
 def scenario_of(settings, variables, stop_time, step_size):
     """The scenario of scenarios.run: the default one changed by the NAME=... settings."""
     start = dict(DEFAULT_START)
-    steps = {name: list(points) for name, points in DEFAULT_STEPS.items()}
+    # A default step at or after the stop time would never be applied: a shorter run drops it.
+    steps = {name: [(t, v) for t, v in points if t < stop_time] for name, points in DEFAULT_STEPS.items()}
     for item in settings:
         name, sep, text = item.partition("=")
         if not sep or not name:
@@ -231,7 +232,7 @@ def main():
         parser.error(f"{args.fmu} is missing: run `cargo xtask fmu` first")
     model_description = read_model_description(str(args.fmu))
     variables = {v.name: v for v in model_description.modelVariables}
-    stop_time = args.stop_time or float(model_description.defaultExperiment.stopTime)
+    stop_time = float(model_description.defaultExperiment.stopTime) if args.stop_time is None else args.stop_time
     step_size = float(model_description.defaultExperiment.stepSize)
     if not stop_time > 0 or abs(round(stop_time / step_size) * step_size - stop_time) > 1e-9 * stop_time:
         parser.error(f"--stop-time {stop_time:g} must be a positive multiple of the step, {step_size:g} s")

@@ -55,7 +55,7 @@ impl Page<'_> {
             let g = group_of(v);
             if g.ends_with("-other") {
                 println!(
-                    "cargo:warning=documentation: {} has no group in build/documentation.rs (`group_of`); it is listed under Other",
+                    "cargo:warning=documentation: {} has no group in build/documentation/variables.rs (`group_of`); it is listed under Other",
                     v.name
                 );
             }
@@ -90,7 +90,7 @@ impl Page<'_> {
                 };
                 self.heading(out, 4, g.id, &esc(g.title));
                 if !g.intro.is_empty() {
-                    let intro = self.inline(g.intro, "build/documentation.rs GROUPS");
+                    let intro = self.inline(g.intro, "build/documentation/variables.rs GROUPS");
                     writeln!(out, "<p class=\"intro\">{intro}</p>").unwrap();
                 }
                 if g.array {

@@ -24,6 +24,11 @@ def test_the_default_scenario_steps_the_depth_reference_in_turbulence(variables)
     assert s["steps"] == [{"time": 400.0, "set": {"depth_ref": 65.0}}]
 
 
+def test_a_shorter_run_drops_the_default_step_it_would_never_reach(variables):
+    s = demo.scenario_of([], variables, 300.0, 0.1)
+    assert s["start"]["depth_ref"] == 75.0 and s["steps"] == []
+
+
 def test_arguments_are_typed_and_replace_the_defaults(variables):
     s = demo.scenario_of(
         ["depth_control=false", "cable_segments=10", "flow_speed=0:1.4,600:2.0", "depth_ref=70"],
@@ -49,6 +54,8 @@ def test_arguments_are_typed_and_replace_the_defaults(variables):
         ("depth_ref=0:75,123.45:70", "not a multiple of the step"),
         ("depth_ref=0:75,5000:70", "outside the run"),
         ("fill_fore", "is not NAME=VALUE"),
+        ("--stop-time=0", "must be a positive multiple"),
+        ("--stop-time=0.05", "must be a positive multiple"),
     ],
 )
 def test_a_bad_argument_gets_the_usage_and_the_reason_not_a_traceback(fmu_path, argument, words):

@@ -12,11 +12,14 @@
 //!
 //! The per-module costs are criterion benchmarks of their own: `cargo bench --bench modules`.
 
+use crate::setup::{self, Needs};
 use crate::{cargo, exec, python_on_fmu, section, Result};
 use std::time::Instant;
 
 pub fn run() -> Result {
     let clock = Instant::now();
+    // The example and the benches build the dev-dependencies, which need libclang.
+    setup::run(Needs::Developing)?;
     section("real-time factors (examples/realtime_factor.rs)");
     exec(cargo().args([
         "run",

@@ -1,4 +1,4 @@
-//! Project tasks: `cargo xtask fmu | setup | demo | test | stress | bench | paper | sweep`.
+//! Project tasks: `cargo xtask fmu | setup | demo | test | stress | bench | paper | sweep | reference`.
 //!
 //! Everything that a developer or CI runs goes through here, so a fresh machine needs nothing but
 //! `cargo xtask test` (or `cargo xtask demo`).

@@ -176,8 +176,14 @@ fn ensure_venv(needs: Needs) -> Result {
     }
     let venv = root().join(".venv");
     let python = venv_python();
+    if python.exists() && !imports_ok(&python, "import pip") {
+        // Left by an interpreter without ensurepip: nothing can be installed into it.
+        eprintln!("xtask: {} has no pip; making it anew", venv.display());
+        std::fs::remove_dir_all(&venv)
+            .map_err(|e| format!("cannot remove {}: {e}", venv.display()))?;
+    }
     if !python.exists() {
-        let base = std::env::var("PYTHON").unwrap_or_else(|_| "python3".into());
+        let base = ensure_base_python()?;
         exec(Command::new(&base).args(["-m", "venv"]).arg(&venv))
             .map_err(|e| format!("{e}; Python 3.11 with the venv module is required (set PYTHON to use another interpreter)"))?;
     }
@@ -202,6 +208,45 @@ fn ensure_venv(needs: Needs) -> Result {
     )?;
     std::fs::write(&stamp, requirements)
         .map_err(|e| format!("cannot write {}: {e}", stamp.display()))
+}
+
+/// The interpreter that makes the venv: `PYTHON`, or `python3`. Debian ships `venv` without
+/// `ensurepip` (package python3-venv), and a venv made without it has no pip, so both are
+/// checked before the venv is made; as root, a missing python3 or python3-venv is installed.
+fn ensure_base_python() -> Result<String> {
+    let chosen = std::env::var("PYTHON").ok();
+    let base = chosen.clone().unwrap_or_else(|| "python3".into());
+    let ready = || {
+        Command::new(&base)
+            .args(["-c", "import venv, ensurepip"])
+            .output()
+            .map(|out| out.status.success())
+            .unwrap_or(false)
+    };
+    if ready() {
+        return Ok(base);
+    }
+    if chosen.is_some() || !is_root() {
+        return Err(format!(
+            "{base} cannot make a venv with pip (it lacks the venv or ensurepip module); \
+             on Debian/Ubuntu install it with `sudo apt-get install -y python3 python3-venv`, \
+             or set PYTHON to an interpreter that has both"
+        ));
+    }
+    eprintln!("xtask: python3 cannot make a venv with pip; installing python3-venv with apt-get");
+    exec(apt().arg("update"))?;
+    exec(apt().args([
+        "install",
+        "-y",
+        "--no-install-recommends",
+        "python3",
+        "python3-venv",
+    ]))?;
+    if ready() {
+        Ok(base)
+    } else {
+        Err("python3-venv was installed but python3 still lacks venv or ensurepip".into())
+    }
 }
 
 /// A cheap check that the stamped venv still works (its base interpreter may have moved).

@@ -7,8 +7,8 @@
 //!    resident memory flat after the first hour.
 //!
 //! The soak runs while valgrind does (it needs one core for about 40 s, valgrind one for about
-//! 3–4 minutes). valgrind is installed with apt-get when missing and we are root, as CI is, or
-//! have password-less sudo; otherwise the error says what to install.
+//! 5 minutes: 281 s on this machine). valgrind is installed with apt-get when missing and we
+//! are root, as CI is, or have password-less sudo; otherwise the error says what to install.
 
 use crate::{all_ok, cargo, exec, section, setup, target_dir, Result};
 use dual_rotor_oct::fmi::variables::MODEL_IDENTIFIER;
