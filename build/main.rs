@@ -183,6 +183,12 @@ fn main() {
 
 /// Rejects a table that would produce an invalid model description or model interface.
 fn check(t: &Table) {
+    // The FMU's version and the crate's are one: a release bumps both (CHANGELOG.md).
+    assert_eq!(
+        t.model.version,
+        env!("CARGO_PKG_VERSION"),
+        "[model] version of {TABLE} differs from Cargo.toml's"
+    );
     let mut vrs = std::collections::HashSet::new();
     let mut names = std::collections::HashSet::new();
     let mut quantities = std::collections::HashSet::new();
