@@ -13,8 +13,9 @@ misses there.
 
 import math
 
-# The FMU's constants: src/physics/constants.rs (density), src/physics/rotor_blade.rs (radius),
-# src/physics/rotor.rs (inertia, and Cp,max and the design ratio of `torque_gain`).
+# The FMU's constants: src/physics/constants.rs (density), src/physics/rotor/fau_20m.rs (radius),
+# src/physics/rotor/mod.rs (inertia) and src/physics/rotor/generator.rs (Cp,max and the design
+# ratio of `torque_gain`).
 WATER_DENSITY = 1030.0  # kg/m^3
 TIP_RADIUS = 10.0  # m
 ROTOR_INERTIA = 1.87e5  # kg m^2, each rotor

@@ -1,4 +1,4 @@
-"""The Rust catenary solver (src/physics/catenary.rs) against MoorPy's, an independent implementation
+"""The Rust catenary solver (src/physics/mooring/catenary.rs) against MoorPy's, an independent implementation
 of the same equations (Jonkman 2007, §4.2), for the turbine's mooring line at five spans.
 
 The Rust side runs as `cargo run --example catenary_cases`, which prints CSV lines

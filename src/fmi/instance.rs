@@ -1,4 +1,4 @@
-//! One FMU instance: the logger, and the Core that FMU states save. Every method checks its
+//! One FMU instance: the logger, and the Core whose snapshot FMU states hold. Every method checks its
 //! arguments before it changes anything, so a rejected call leaves the instance as it was.
 
 use super::logger::{Logger, CATEGORY_EVENTS};

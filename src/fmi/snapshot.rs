@@ -4,7 +4,7 @@
 //! holds the values of the variables and the simulation's state, no constant: those the
 //! parameters rebuild. Anything else is
 //! refused: the digest catches the flipped bit that would otherwise decode into a wrong state,
-//! and a well-formed blob of a Core that no instance can have saved is refused too.
+//! and a well-formed blob of a snapshot that no instance can have saved is refused too.
 
 use super::state::State;
 use super::values::Values;

@@ -19,6 +19,7 @@ impl Inputs {
         )
     }
 
+    #[cfg(feature = "testing")]
     pub fn set_cable_force(&mut self, force: nalgebra::Vector3<f64>) {
         (
             self.cable_force_x,
@@ -32,6 +33,7 @@ impl Inputs {
         [self.generator_torque_1, self.generator_torque_2]
     }
 
+    #[cfg(feature = "testing")]
     pub fn set_generator_torques(&mut self, torques: [f64; 2]) {
         [self.generator_torque_1, self.generator_torque_2] = torques;
     }

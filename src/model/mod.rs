@@ -30,9 +30,9 @@ mod static_start;
 #[cfg(feature = "testing")]
 mod testing;
 
-pub use interface::{range, GeneratorControl, Inputs, Parameters};
-pub use layout::{attachment, CABLE_ATTACHMENT, HUBS, ROTOR_AXIS_DEPTH};
-pub use limits::{HELD_LOAD_REACH, MAX_SUBSTEPS};
+pub use interface::{GeneratorControl, Inputs, Parameters};
+use layout::attachment;
+pub use layout::{CABLE_ATTACHMENT, HUBS, ROTOR_AXIS_DEPTH};
 pub use outputs::{Outputs, RotorOutputs, CABLE_SHAPE_POINTS};
 pub use state::SimulationState;
 #[cfg(feature = "testing")]
@@ -400,6 +400,7 @@ impl Simulation {
         &self.p.parameters
     }
 
+    #[cfg(feature = "testing")]
     pub fn cable(&self) -> &Cable {
         &self.cable
     }
@@ -410,10 +411,6 @@ impl Simulation {
 
     pub fn flow(&self) -> &Flow {
         &self.flow
-    }
-
-    pub fn rotors(&self) -> &[Rotor; 2] {
-        &self.rotors
     }
 
     /// New inputs, in force from now on; an error, and nothing changed, for one outside its

@@ -73,7 +73,7 @@ pub struct Hull {
 /// buoyancy is left for the model to find; with the bare hull of Table 2 the net buoyancy at
 /// 50/50 is +121 kN and the baseline (50/50, 1.6 m/s) hangs at 193 m. The two rotors' full
 /// thrust (2 × 383 kN) needs the cable's top steeper, so 19.6 m³ more (+198 kN, net +319 kN)
-/// puts the baseline at the seed's 75 m, with `model::layout::ROTOR_AXIS_DEPTH` retrimmed for
+/// puts the baseline at the seed's 75 m, with `model::ROTOR_AXIS_DEPTH` retrimmed for
 /// level pitch. Read it as sealed volume the bare cylinders leave out (fairings, buoyancy foam,
 /// a sealed generator bore: each nacelle's 4 m bore alone would be 50 m³). See
 /// docs/validation.md.

@@ -27,6 +27,7 @@ pub struct Flow {
 
 impl Flow {
     /// A uniform current of `speed` [m/s].
+    #[cfg(any(test, feature = "testing"))]
     pub fn uniform(speed: f64) -> Self {
         Flow {
             speed,

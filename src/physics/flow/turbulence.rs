@@ -351,6 +351,7 @@ impl TurbulenceField {
     }
 
     /// Earth (y, z) of grid node (iy, iz) [m].
+    #[cfg(any(test, feature = "testing"))]
     pub fn node_position(&self, iy: usize, iz: usize) -> (f64, f64) {
         let (y, z) = node_offset(iy, iz);
         (y, self.spec.centre_depth + z)
@@ -358,6 +359,7 @@ impl TurbulenceField {
 
     /// The stored series of component c (0 u, 1 v, 2 w) at grid node (iy, iz), for tests and
     /// statistics: SAMPLES values every DT, in units of the mean speed.
+    #[cfg(any(test, feature = "testing"))]
     pub fn node_series(&self, iy: usize, iz: usize, c: usize) -> &[f32] {
         assert!(
             iy < NY && iz < NZ && c < 3,
@@ -408,6 +410,7 @@ impl TurbulenceField {
 }
 
 /// (y, z − z_c) of node (iy, iz) [m].
+#[cfg(any(test, feature = "testing"))]
 fn node_offset(iy: usize, iz: usize) -> (f64, f64) {
     (
         -Y_HALF_WIDTH + SPACING * iy as f64,

@@ -202,6 +202,7 @@ impl CableParams {
 impl Cable {
     /// A cable of `segments` segments whose nodes start at `nodes` (N + 1 points, anchor first),
     /// at rest.
+    #[cfg(any(test, feature = "testing"))]
     pub fn new(props: CableProperties, nodes: &[Vector3<f64>], seabed_depth: f64) -> Self {
         let n = nodes.len() - 1;
         let state = CableState {

@@ -1,9 +1,8 @@
 //! The generator on each rotor and the rotor's spin (seed eq. 2), after the FAU model's
 //! `controller_v2.m` (docs/sources.md §4): its torque follows the law K·ω·|ω| through a
 //! first-order lag dτ/dt = α(K·ω|ω| − τ), α = 700 1/s, with K = ½ρπR⁵·Cp,max/λ*³ (Cp,max 0.55,
-//! λ* 10.14), efficiency 0.98. The lag's 1.4 ms is far below any solver step, so it is
-//! integrated exactly for the step's end value together with the spin (see
-//! [`Rotor::advance_spin`]). With the generators external, the torque is an input.
+//! λ* 10.14), efficiency 0.98. The lag (1.4 ms) is integrated exactly over the step, whatever
+//! its length, together with the spin (see [`Rotor::advance_spin`]). With the generators external, the torque is an input.
 
 use super::{Rotor, RotorLoads, ROTOR_INERTIA};
 use crate::physics::constants::WATER_DENSITY;

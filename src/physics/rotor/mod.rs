@@ -67,7 +67,8 @@ pub struct RotorState {
     /// azimuth about the spin vector from body −z (blade 1 up at zero) [rad].
     pub speed: f64,
     pub azimuth: f64,
-    /// The generator's braking torque, lagging its law [N m].
+    /// The generator's braking torque [N m]: lagging its law, or the input with the
+    /// generators external.
     pub generator_torque: f64,
     /// Induced velocity of every element, blade-major.
     wake: Vec<WakeElement>,
