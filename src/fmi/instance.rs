@@ -1,5 +1,6 @@
-//! One FMU instance: the logger, and the Core whose snapshot FMU states hold. Every method checks its
-//! arguments before it changes anything, so a rejected call leaves the instance as it was.
+//! One FMU instance: the logger, and the Core whose snapshot FMU states hold. Every method
+//! checks its arguments before it changes anything, so a rejected call leaves the instance as
+//! it was.
 
 use super::logger::{Logger, CATEGORY_EVENTS};
 use super::snapshot::Core;

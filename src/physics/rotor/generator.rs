@@ -2,7 +2,8 @@
 //! `controller_v2.m` (docs/sources.md §4): its torque follows the law K·ω·|ω| through a
 //! first-order lag dτ/dt = α(K·ω|ω| − τ), α = 700 1/s, with K = ½ρπR⁵·Cp,max/λ*³ (Cp,max 0.55,
 //! λ* 10.14), efficiency 0.98. The lag (1.4 ms) is integrated exactly over the step, whatever
-//! its length, together with the spin (see [`Rotor::advance_spin`]). With the generators external, the torque is an input.
+//! its length, together with the spin (see [`Rotor::advance_spin`]). With the generators
+//! external, the torque is an input.
 
 use super::{Rotor, RotorLoads, ROTOR_INERTIA};
 use crate::physics::constants::WATER_DENSITY;
