@@ -14,18 +14,14 @@
 //! Wall-clock figures on a shared machine: compare ratios.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
-use dual_rotor_oct::model::{Inputs, Parameters, Simulation, HUBS};
+use dual_rotor_oct::design::Design;
+use dual_rotor_oct::model::{Inputs, Parameters, Simulation};
 use dual_rotor_oct::physics::body::frames;
-use dual_rotor_oct::physics::body::hull::Hull;
 use dual_rotor_oct::physics::body::kinematics::BodyMotion;
 use dual_rotor_oct::physics::flow::turbulence::TurbulenceSpec;
 use dual_rotor_oct::physics::flow::Flow;
-use dual_rotor_oct::physics::mooring::cable::{Cable, CableProperties};
-use dual_rotor_oct::physics::polar::Polar;
-use dual_rotor_oct::physics::rotor::fau_20m::{blade, FAU_ROTOR, TIP_RADIUS};
-use dual_rotor_oct::physics::rotor::generator::torque_gain;
+use dual_rotor_oct::physics::mooring::cable::Cable;
 use dual_rotor_oct::physics::rotor::{Rotor, RotorParams};
-use dual_rotor_oct::physics::wing::Wing;
 use nalgebra::Vector3;
 use std::hint::black_box;
 use std::time::Duration;
@@ -53,7 +49,7 @@ fn turbulent() -> Flow {
         seed: 1,
         mean_speed: 1.6,
         x0: BODY.x,
-        centre_depth: BODY.z + HUBS[0].z,
+        centre_depth: BODY.z + Design::seed().hubs()[0].z,
     })
     .unwrap();
     flow
@@ -75,12 +71,18 @@ fn motion(flow: &Flow, t: f64) -> BodyMotion<'_> {
 /// The starboard rotor of the model (15 elements per blade), at its torque balance in `flow`
 /// with a settled wake.
 fn rotor(flow: &Flow) -> Rotor {
+    let d = Design::seed();
+    let geometry = d.rotor_geometry();
     let mut r = Rotor::new(RotorParams {
-        blade: blade(15).unwrap().into(),
-        geometry: FAU_ROTOR,
-        hub: HUBS[0],
+        blade: d.rotor.table.elements(&geometry, 15).unwrap().into(),
+        geometry,
+        hub: d.hubs()[0],
         sense: 1.0,
-        gain: torque_gain(TIP_RADIUS),
+        inertia: d.rotor.inertia,
+        gain: d.generator.gain,
+        efficiency: d.generator.efficiency,
+        lag_rate: d.generator.lag_rate,
+        water_density: d.water.density,
     });
     r.balance(&motion(flow, 0.0));
     r
@@ -121,11 +123,11 @@ fn rotor_benches(c: &mut Criterion) {
 fn wing_and_hull_benches(c: &mut Criterion) {
     let mut g = c.benchmark_group("body");
     let flow = uniform();
-    let wing = Wing::new(Polar::wing().unwrap(), 1.1, 15.0, 5.0, 0.6);
+    let wing = Design::seed().wing().unwrap();
     g.bench_function("wing_loads", |b| {
         b.iter(|| wing.loads(black_box(&motion(&flow, 0.0))).lift)
     });
-    let hull = Hull::baseline();
+    let hull = Design::seed().hull();
     g.bench_function("hull_drag", |b| {
         b.iter(|| hull.drag(black_box(&motion(&flow, 0.0))).force.x)
     });
@@ -135,7 +137,7 @@ fn wing_and_hull_benches(c: &mut Criterion) {
 /// The cable of the baseline (607 m, anchor on the seabed at 325 m, top at the baseline's
 /// attachment point) in its static shape under the current.
 fn cable(segments: usize, flow: &Flow) -> (Cable, Vector3<f64>) {
-    let props = CableProperties::baseline(607.0);
+    let props = Design::seed().cable_properties(607.0);
     let anchor = Vector3::new(0.0, 0.0, 325.0);
     let top = Vector3::new(500.0, 0.0, 77.0);
     let nodes = Cable::catenary_shape(&props, &anchor, &top, segments).unwrap();

@@ -12,6 +12,8 @@
 
 mod documentation;
 mod model_description;
+#[path = "../src/design/quantity.rs"]
+mod quantity;
 mod rust_code;
 
 use serde::Deserialize;
@@ -20,6 +22,8 @@ use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 const TABLE: &str = "modelDescription/variables.toml";
+/// The built-in design, whose values are the design parameters' start values.
+const SEED_DESIGN: &str = "designs/seed.toml";
 /// The document that states the frames and sign conventions once, and the one of the sources.
 const PHYSICS_DOC: &str = "docs/physics.md";
 const SOURCES_DOC: &str = "docs/sources.md";
@@ -94,6 +98,9 @@ struct Variable {
     rust: Option<String>,
     /// The values an Integer may take and their names: the model sees an enum.
     enumeration: Option<Vec<Item>>,
+    /// A design parameter's key in the design file (`wing.span`): its start value is the
+    /// built-in design's.
+    design: Option<String>,
 }
 
 #[derive(Deserialize, Clone)]
@@ -135,6 +142,7 @@ fn expand(rows: Vec<Variable>) -> Vec<Variable> {
 
 fn main() {
     println!("cargo:rerun-if-changed={TABLE}");
+    println!("cargo:rerun-if-changed={SEED_DESIGN}");
     println!("cargo:rerun-if-changed={PHYSICS_DOC}");
     println!("cargo:rerun-if-changed={SOURCES_DOC}");
     println!("cargo:rerun-if-changed={}", documentation::MANUAL_DOC);
@@ -143,6 +151,8 @@ fn main() {
     let text = std::fs::read_to_string(TABLE).expect("read variable table");
     let mut table: Table = toml::from_str(&text).expect("parse variable table");
     table.variable = expand(std::mem::take(&mut table.variable));
+    let seed = std::fs::read_to_string(SEED_DESIGN).expect("read the built-in design");
+    design_starts(&mut table, &seed);
     check(&table);
     let read = |path: &str| std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{path}: {e}"));
     let physics = read(PHYSICS_DOC);
@@ -158,7 +168,8 @@ fn main() {
         !files.iter().any(|f| f == "index.html"),
         "{DOCUMENTATION_DIR}/index.html would clash with the generated one"
     );
-    let guid = guid_of(&text);
+    // The design parameters' start values are the seed's: a change there changes the interface.
+    let guid = guid_of(&(text.clone() + &seed));
     let out = PathBuf::from(std::env::var("OUT_DIR").unwrap());
     let write = |name: &str, contents: String| std::fs::write(out.join(name), contents).unwrap();
     write(
@@ -179,6 +190,34 @@ fn main() {
         log_categories: &model_description::LOG_CATEGORIES,
     });
     write("index.html", index);
+}
+
+/// The start value of every design parameter: its key's value in the built-in design, in the
+/// variable's unit (a bare number for unit "1").
+fn design_starts(t: &mut Table, seed: &str) {
+    let seed: toml::Table = seed.parse().expect("parse the built-in design");
+    for v in t.variable.iter_mut() {
+        let Some(key) = &v.design else { continue };
+        assert!(
+            v.start.is_none() && v.ty == "Real" && v.causality == "parameter",
+            "{}: a design parameter is a Real parameter whose start comes from {SEED_DESIGN}",
+            v.name
+        );
+        let (section, name) = key.split_once('.').expect("design key is section.key");
+        let value = seed
+            .get(section)
+            .and_then(|s| s.get(name))
+            .unwrap_or_else(|| panic!("{}: {SEED_DESIGN} has no {key}", v.name));
+        let unit = v.unit.as_deref().unwrap_or("1");
+        let x = match value {
+            toml::Value::String(q) => quantity::parse(q, unit),
+            toml::Value::Float(x) if unit == "1" => Ok(*x),
+            toml::Value::Integer(i) if unit == "1" => Ok(*i as f64),
+            other => Err(format!("{other:?} does not fit unit {unit}")),
+        }
+        .unwrap_or_else(|why| panic!("{}: {SEED_DESIGN} {key}: {why}", v.name));
+        v.start = Some(toml::Value::Float(x));
+    }
 }
 
 /// Rejects a table that would produce an invalid model description or model interface.
@@ -217,7 +256,7 @@ fn check(t: &Table) {
             "{}: start must be given exactly for inputs, parameters and initial=exact",
             v.name
         );
-        if settable && v.ty != "Boolean" {
+        if settable && (v.ty == "Real" || v.ty == "Integer") {
             assert!(
                 v.min.is_some() && v.max.is_some(),
                 "{}: every Real and Integer input and parameter declares min and max, which the model checks",

@@ -208,6 +208,26 @@ pub fn interface(t: &Table) -> String {
         }
         s.push_str("        Ok(())\n    }\n}\n\n");
     }
+    let design: Vec<&Variable> = t.variable.iter().filter(|v| v.design.is_some()).collect();
+    writeln!(
+        s,
+        "/// The design parameters, each with the design file's key it overrides.\npub const DESIGN_PARAMETERS: [DesignParameter; {}] = [",
+        design.len()
+    )
+    .unwrap();
+    for v in &design {
+        let key = v.design.as_ref().unwrap();
+        writeln!(
+            s,
+            "    DesignParameter {{\n        name: {:?},\n        key: {key:?},\n        unit: {:?},\n        start: {},\n        get: |p| p.{},\n        set: |d, x| d.{key} = x,\n        of: |d| d.{key},\n    }},",
+            v.name,
+            v.unit.as_deref().unwrap_or("1"),
+            start_value(v),
+            v.name,
+        )
+        .unwrap();
+    }
+    s.push_str("];\n\n");
     s.push_str("/// The declared range of every Real and Integer parameter and input, `min..=max`.\npub mod range {\n    use std::ops::RangeInclusive;\n");
     for v in t.variable.iter().filter(|v| is_member(v) && has_range(v)) {
         let ty = field_type(v);
@@ -228,12 +248,16 @@ pub fn interface(t: &Table) -> String {
     s
 }
 
+/// A field of `Parameters` or `Inputs`: a String (the design file) is the FMI layer's, which
+/// reads the design it names.
 fn is_member(v: &Variable) -> bool {
-    v.causality == "parameter" || v.causality == "input"
+    (v.causality == "parameter" || v.causality == "input") && v.ty != "String"
 }
 
 fn members<'a>(t: &'a Table, causality: &'a str) -> impl Iterator<Item = &'a Variable> {
-    t.variable.iter().filter(move |v| v.causality == causality)
+    t.variable
+        .iter()
+        .filter(move |v| v.causality == causality && is_member(v))
 }
 
 /// Reals and Integers have a range; enumerations are checked by their type.

@@ -6,7 +6,7 @@
 
 use dual_rotor_oct::model::{Inputs, Parameters, Simulation};
 use dual_rotor_oct::physics::flow::Flow;
-use dual_rotor_oct::physics::mooring::cable::{Cable, CableProperties, IMPLICIT_SUBSTEP};
+use dual_rotor_oct::physics::mooring::cable::{Cable, IMPLICIT_SUBSTEP};
 use nalgebra::Vector3;
 use std::time::Instant;
 
@@ -61,7 +61,7 @@ fn main() {
     // The cable alone, top held still: its share of a simulated second.
     let step = defaults.solver_step;
     println!("\ncable alone, 20 segments, sub-cycled over {step} s body steps");
-    let props = CableProperties::baseline(607.0);
+    let props = dual_rotor_oct::design::Design::seed().cable_properties(607.0);
     let anchor = Vector3::new(0.0, 0.0, 325.0);
     let top = Vector3::new(500.0, 0.0, 77.0);
     let nodes = Cable::catenary_shape(&props, &anchor, &top, 20).unwrap();

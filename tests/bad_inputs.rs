@@ -566,13 +566,30 @@ fn empty_and_null_arrays() {
     b.report();
 }
 
-/// The interface has no String variable: fmi2GetString and fmi2SetString of any reference.
+/// fmi2GetString and fmi2SetString of every other reference; `design_file`, the one String,
+/// reads back and, a fixed parameter, cannot be set after initialization.
 #[test]
 fn strings_of_any_reference() {
     let mut b = Battery::new("strings_of_any_reference");
     let t = Target::new("strings", State::StepComplete);
+    let design_file = dual_rotor_oct::fmi::variables::vr::DESIGN_FILE;
+    b.case(
+        "fmi2GetString design_file",
+        &t,
+        Status::Ok,
+        &[],
+        || unsafe { get(t.inst, VarType::String, &design_file, 1, true) },
+    );
+    b.case(
+        "fmi2SetString design_file",
+        &t,
+        Status::Error,
+        &["design_file", "fixed parameter", "after initialization"],
+        || unsafe { set(t.inst, VarType::String, &design_file, 1, true) },
+    );
     let known = VARIABLES
         .iter()
+        .filter(|v| v.ty != VarType::String)
         .map(|v| (v.vr, format!("({}) is a", v.name)));
     let unknown = unknown_vrs()
         .into_iter()
@@ -1104,6 +1121,7 @@ fn fmu_states() {
 struct Forged {
     state: State,
     values: Vec<f64>,
+    design_file: String,
     start_time: f64,
     stop_time: Option<f64>,
     simulation: Option<()>,
@@ -1117,6 +1135,7 @@ impl Forged {
         Forged {
             state: State::Instantiated,
             values: VARIABLES.iter().map(start_value).collect(),
+            design_file: String::new(),
             start_time: 0.0,
             stop_time: None,
             simulation: None,

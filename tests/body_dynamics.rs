@@ -1,8 +1,8 @@
 //! The free body against hand calculations from seed Tables 1–2.
 
-use dual_rotor_oct::model::{Inputs, Options, Parameters, Simulation, ROTOR_AXIS_DEPTH};
+use dual_rotor_oct::design::Design;
+use dual_rotor_oct::model::{Inputs, Options, Parameters, Simulation};
 use dual_rotor_oct::physics::body::frames;
-use dual_rotor_oct::physics::body::hull::BUOYANCY_TRIM_VOLUME;
 use dual_rotor_oct::physics::body::rigid_body::BodyState;
 use nalgebra::Vector3;
 use std::f64::consts::PI;
@@ -17,7 +17,7 @@ fn hull_volume() -> f64 {
     PI * 1.1 * 1.1 * 15.0
         + 2.0 * PI * (9.0 - 4.0) * 4.0
         + 30.0 * 0.68505 * 0.6 * 5.0
-        + BUOYANCY_TRIM_VOLUME
+        + Design::seed().tank.trim_volume
 }
 
 /// Fills with zero net buoyancy and the CG straight below the CB: the water volume makes up
@@ -71,7 +71,7 @@ fn net_buoyancy_at_half_fill_by_hand() {
     // Weight: (218 680 kg dry + 2 × 10 m³ × 1030 kg/m³ water) g = 239 280 · 9.80665 = 2 346 535 N.
     // Net: +121 487 N of bare hull, +319 464 N with the trim.
     let sim = simulation((0.5, 0.5), 1.6, 0.02);
-    let trim = RHO * G * BUOYANCY_TRIM_VOLUME;
+    let trim = RHO * G * Design::seed().tank.trim_volume;
     assert!(
         (sim.net_buoyancy() - trim - 121_487.3).abs() < 1.0,
         "{}",
@@ -272,7 +272,7 @@ fn reaching_the_seabed_stops_the_run_with_the_reason() {
     let mut p = Parameters::default();
     p.start_at_equilibrium = false;
     p.initial_depth = 200.0;
-    p.seabed_depth = p.initial_depth + ROTOR_AXIS_DEPTH + 10.0 + 1.0;
+    p.seabed_depth = p.initial_depth + Design::seed().rotor.axis_depth + 10.0 + 1.0;
     let mut still = Inputs::default();
     still.flow_speed = 0.0;
     let (mut sim, _) = Simulation::new(p, still, 0.0).unwrap();

@@ -1,9 +1,10 @@
 //! The lumped-mass mooring cable against the closed-form catenary, a taut-string frequency and
 //! its own convergence, and the moored turbine's static start.
 
+use dual_rotor_oct::design::Design;
 use dual_rotor_oct::model::{Inputs, Parameters, Simulation};
 use dual_rotor_oct::physics::flow::Flow;
-use dual_rotor_oct::physics::mooring::cable::{Cable, CableProperties};
+use dual_rotor_oct::physics::mooring::cable::Cable;
 use dual_rotor_oct::physics::mooring::catenary::{self, CatenaryLine};
 use nalgebra::Vector3;
 use std::f64::consts::PI;
@@ -16,7 +17,7 @@ fn still() -> Flow {
 
 /// A cable of `n` segments from the anchor to `top`, settled under `flow`.
 fn settled(n: usize, top: Vector3<f64>, flow: &Flow) -> Cable {
-    let props = CableProperties::baseline(607.0);
+    let props = Design::seed().cable_properties(607.0);
     let anchor = Vector3::new(0.0, 0.0, SEABED);
     let nodes = Cable::catenary_shape(&props, &anchor, &top, n).unwrap();
     let mut cable = Cable::new(props, &nodes, SEABED);
@@ -116,7 +117,7 @@ fn taut_line_first_frequency_matches_the_string_formula() {
     // first mode: out of the plane of its sag it vibrates as a taut string,
     // ω₁ = (π/L_s)·√(T/m′), with m′ the mass per stretched length including added mass.
     let n = 40;
-    let props = CableProperties::baseline(607.0);
+    let props = Design::seed().cable_properties(607.0);
     let stretched = 1.005 * props.length;
     let depth = 150.0;
     let a = Vector3::new(0.0, 0.0, depth);

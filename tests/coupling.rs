@@ -3,10 +3,9 @@
 //! checks the ports' axes, signs and timing; a generator that lets go must leave its rotor
 //! free-wheeling at a finite speed.
 
+use dual_rotor_oct::design::Design;
 use dual_rotor_oct::model::{GeneratorControl, Inputs, Parameters, Simulation};
 use dual_rotor_oct::physics::mooring::cable::Cable;
-use dual_rotor_oct::physics::rotor::fau_20m::TIP_RADIUS;
-use dual_rotor_oct::physics::rotor::generator::torque_gain;
 
 const STEP: f64 = 0.1;
 
@@ -72,7 +71,7 @@ fn the_torque_law_applied_from_outside_gives_the_internal_run() {
     let mut p = Parameters::default();
     p.generator_control = GeneratorControl::External;
     let mut sim = Simulation::new(p, Inputs::default(), 0.0).unwrap().0;
-    let gain = torque_gain(TIP_RADIUS);
+    let gain = Design::seed().generator.gain;
     let mut inputs = Inputs::default();
     for _ in 0..600 {
         let o = sim.outputs();

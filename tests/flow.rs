@@ -1,6 +1,7 @@
 //! The flow field as the turbine sees it: shear between the hubs.
 
-use dual_rotor_oct::model::{Inputs, Parameters, Simulation, HUBS};
+use dual_rotor_oct::design::Design;
+use dual_rotor_oct::model::{Inputs, Parameters, Simulation};
 use dual_rotor_oct::physics::body::frames;
 
 /// The FMU's default parameters (the variable table's start values) with `shear`.
@@ -20,7 +21,9 @@ fn hub_speeds_differ_by_the_shear_times_their_depth_difference() {
         b.attitude = frames::attitude(roll.to_radians(), pitch.to_radians(), 0.0);
         sim.place_body(&b);
         let o = sim.outputs();
-        let depth = HUBS.map(|h| (b.position + b.attitude * h).z);
+        let depth = Design::seed()
+            .hubs()
+            .map(|h| (b.position + b.attitude * h).z);
         let expected = -shear * (depth[0] - depth[1]);
         let measured = o.hub_flow_speed[0] - o.hub_flow_speed[1];
         assert!(
@@ -64,7 +67,8 @@ fn sheared_equilibrium_sits_where_the_profile_says() {
         .0
         .outputs();
     assert!((start.depth - level.depth).abs() > 1.0);
-    let hub_depth = start.depth + HUBS[0].z * start.pitch.cos() - HUBS[0].x * start.pitch.sin();
+    let hub = Design::seed().hubs()[0];
+    let hub_depth = start.depth + hub.z * start.pitch.cos() - hub.x * start.pitch.sin();
     let u = 1.6 - 0.002 * (hub_depth - 75.0);
     assert!(
         (start.hub_flow_speed[0] - u).abs() < 1e-9,
@@ -117,7 +121,7 @@ fn a_stored_turbulent_run_resumes_bit_for_bit() {
     let blob = postcard::to_stdvec(&sim.state()).unwrap();
     let state = postcard::from_bytes(&blob).unwrap();
     let mut restored =
-        Simulation::restore(sim.parameters().clone(), Inputs::default(), state).unwrap();
+        Simulation::restore(None, sim.parameters().clone(), Inputs::default(), state).unwrap();
     assert!(
         blob.len() < 100_000,
         "the state carries the spec, not the field: {} B",

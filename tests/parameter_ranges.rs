@@ -19,7 +19,7 @@ fn start_with(name: &str, vr: u32, ty: VarType, x: f64) -> (Status, Status) {
             VarType::Real => fmi2SetReal(inst, &vr, 1, &x),
             VarType::Integer => fmi2SetInteger(inst, &vr, 1, &(x as i32)),
             VarType::Boolean => fmi2SetBoolean(inst, &vr, 1, &(x as Fmi2Boolean)),
-            VarType::String => unreachable!("no String parameters"),
+            VarType::String => unreachable!("the String parameter has no range"),
         };
         assert_eq!(status(set), Status::Ok, "{name}: the set itself");
         enter_initialization(inst);
@@ -39,7 +39,7 @@ fn every_parameter_initializes_at_both_ends_of_its_range() {
     let mut failed = Vec::new();
     for v in VARIABLES
         .iter()
-        .filter(|v| v.causality == Causality::Parameter)
+        .filter(|v| v.causality == Causality::Parameter && v.ty != VarType::String)
     {
         let ends = match v.ty {
             VarType::Boolean => [0.0, 1.0],

@@ -300,9 +300,7 @@ pub unsafe extern "C" fn fmi2GetString(
     call(c, Call::GetString, |inst| {
         let vrs = slice(vr, n, "vr[]")?;
         let out = slice_mut(value, n, "value[]")?;
-        // The interface declares no String variable, so `get` refuses any reference as one
-        // of the wrong type before it would write.
-        inst.get(VarType::String, vrs, out, |_| ptr::null())
+        inst.get_strings(vrs, out)
     })
 }
 
@@ -367,11 +365,12 @@ pub unsafe extern "C" fn fmi2SetString(
 ) -> c_int {
     call(c, Call::SetString, |inst| {
         let vrs = slice(vr, n, "vr[]")?;
-        slice(value, n, "value[]")?;
-        match vrs.first() {
-            Some(&r) => inst.set(VarType::String, &[r], &[0.0], |x: f64| x),
-            None => Ok(Status::Ok),
+        let values = slice(value, n, "value[]")?;
+        let mut texts = Vec::with_capacity(values.len());
+        for (k, &s) in values.iter().enumerate() {
+            texts.push(text(s).map_err(|why| format!("value[{k}] {why}"))?);
         }
+        inst.set_strings(vrs, &texts)
     })
 }
 

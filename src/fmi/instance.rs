@@ -8,13 +8,16 @@ use super::state::{Call, State};
 use super::types::Status;
 use super::values::Values;
 use super::variables::{index_of, Causality, VarType, Variability, VariableInfo, VARIABLES};
-use crate::model::Simulation;
+use crate::model::{resolve_design, Origin, Simulation};
+use std::ffi::CString;
 use std::path::PathBuf;
 
 pub struct Instance {
     pub logger: Logger,
     pub resources: Option<PathBuf>,
     pub core: Core,
+    /// `design_file` as fmi2GetString hands it out: valid until the next call that sets it.
+    design_file_c: CString,
 }
 
 /// How far a communication point may stray from the instance's time `t`, or a step `h`'s end
@@ -52,6 +55,7 @@ impl Instance {
             logger,
             resources,
             core: Core::new(),
+            design_file_c: CString::default(),
         }
     }
 
@@ -115,7 +119,10 @@ impl Instance {
     /// solved once per change, not once per read.
     fn prepare(&mut self) -> Result<(), String> {
         if self.core.dirty || self.core.simulation.is_none() {
-            let (sim, warning) = Simulation::new(
+            let file = self.core.file_design()?;
+            self.core.design = file.clone().map(|d| (self.core.design_file.clone(), d));
+            let (sim, warning) = Simulation::of_design(
+                file.as_deref(),
                 self.core.values.parameters()?,
                 self.core.values.inputs()?,
                 self.core.start_time,
@@ -223,6 +230,40 @@ impl Instance {
         Ok(Status::Ok)
     }
 
+    /// Reads String variables: `design_file`, the one the interface has.
+    pub fn get_strings(
+        &mut self,
+        vrs: &[u32],
+        out: &mut [*const libc::c_char],
+    ) -> Result<Status, String> {
+        for &vr in vrs {
+            Self::variable(vr, VarType::String)?;
+        }
+        self.design_file_c = CString::new(self.core.design_file.as_str())
+            .expect("a design_file set through fmi2SetString has no NUL");
+        out.fill(self.design_file_c.as_ptr());
+        Ok(Status::Ok)
+    }
+
+    /// Writes String variables (`design_file`); all or none. The file is read when the
+    /// simulation is built, so that an unreadable one fails fmi2ExitInitializationMode.
+    pub fn set_strings(&mut self, vrs: &[u32], values: &[&str]) -> Result<Status, String> {
+        if let Some(k) = (1..vrs.len()).find(|&k| vrs[..k].contains(&vrs[k])) {
+            return Err(format!("value reference {} appears twice in vr[]", vrs[k]));
+        }
+        for &vr in vrs {
+            let (_, v) = Self::variable(vr, VarType::String)?;
+            self.check_settable(v)?;
+        }
+        if let Some(&last) = values.last() {
+            if self.core.design_file != last {
+                self.core.design_file = last.to_string();
+                self.core.dirty = true;
+            }
+        }
+        Ok(Status::Ok)
+    }
+
     pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Result<Status, String> {
         if !start.is_finite() {
             return Err(format!("startTime {start} is not finite"));
@@ -250,6 +291,7 @@ impl Instance {
     pub fn exit_initialization_mode(&mut self) -> Result<Status, String> {
         self.prepare()?;
         self.core.state = State::StepComplete;
+        self.log_design()?;
         let depth_control = self
             .core
             .simulation
@@ -269,6 +311,45 @@ impl Instance {
             }
             None => Ok(Status::Ok),
         }
+    }
+
+    /// Logs (logEvents) which design the run is of and where each design parameter's value
+    /// came from.
+    fn log_design(&self) -> Result<(), String> {
+        let file = self.core.file_design()?;
+        let (design, values) = resolve_design(file.as_deref(), &self.core.values.parameters()?)?;
+        let source = match &file {
+            None => "the built-in design (resources/designs/seed.toml)".to_string(),
+            Some(_) => format!("design file {:?}", self.core.design_file),
+        };
+        let message = if file.is_none() && values.iter().all(|v| v.origin == Origin::BuiltIn) {
+            format!(
+                "fmi2ExitInitializationMode: design \"{}\" from {source}, every design parameter at its start value",
+                design.name
+            )
+        } else {
+            let each: Vec<String> = values
+                .iter()
+                .map(|v| {
+                    let from = match v.origin {
+                        Origin::BuiltIn => "built-in",
+                        Origin::File => "file",
+                        Origin::Parameter => "parameter",
+                    };
+                    match v.unit {
+                        "1" => format!("{} = {} ({from})", v.name, v.value),
+                        unit => format!("{} = {} {unit} ({from})", v.name, v.value),
+                    }
+                })
+                .collect();
+            format!(
+                "fmi2ExitInitializationMode: design \"{}\" from {source}; design parameters: {}",
+                design.name,
+                each.join(", ")
+            )
+        };
+        self.logger.log(Status::Ok, CATEGORY_EVENTS, &message);
+        Ok(())
     }
 
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<Status, String> {

@@ -9,14 +9,17 @@
 use super::state::State;
 use super::values::Values;
 use super::variables::{Causality, VarType, GUID, VARIABLES};
+use crate::design::{self, Design};
 use crate::model::{Simulation, SimulationState};
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
+use std::sync::Arc;
 
 const MAGIC: &[u8; 8] = b"DROCTFMU";
-/// The payload's format: 4 holds each part's state and none of their constants, which the
-/// parameters rebuild (3 held the whole simulation).
-const FORMAT_VERSION: u32 = 4;
+/// The payload's format: 5 adds the design file's name to 4, which holds each part's state and
+/// none of their constants, which the parameters and the design rebuild (3 held the whole
+/// simulation).
+const FORMAT_VERSION: u32 = 5;
 const DIGEST: usize = 32;
 /// No honest payload comes near this; a larger length field is corrupt.
 const MAX_PAYLOAD: u64 = 1 << 30;
@@ -27,6 +30,10 @@ const MAX_PAYLOAD: u64 = 1 << 30;
 pub struct Core {
     pub state: State,
     pub values: Values,
+    /// The String parameter `design_file` ("" for the built-in design).
+    pub design_file: String,
+    /// The design of the file `design_file` named when it was last read, with that name.
+    pub design: Option<(String, Arc<Design>)>,
     pub start_time: f64,
     pub stop_time: Option<f64>,
     /// Built in initialization mode when first needed, present from
@@ -49,12 +56,38 @@ impl Core {
         Core {
             state: State::Instantiated,
             values: Values::start(),
+            design_file: String::new(),
+            design: None,
             start_time: 0.0,
             stop_time: None,
             simulation: None,
             dirty: true,
             start_warning: None,
         }
+    }
+
+    /// The design `design_file` names, none for the built-in design: the one read before if
+    /// the name is the same, else read now.
+    pub fn file_design(&self) -> Result<Option<Arc<Design>>, String> {
+        if self.design_file.is_empty() {
+            return Ok(None);
+        }
+        if let Some((name, d)) = &self.design {
+            if *name == self.design_file {
+                return Ok(Some(d.clone()));
+            }
+        }
+        let path = if self.design_file.starts_with("file:") {
+            super::uri::resource_path(&self.design_file).ok_or_else(|| {
+                format!(
+                    "design_file {:?} is not a file URI this FMU can read",
+                    self.design_file
+                )
+            })?
+        } else {
+            std::path::PathBuf::from(&self.design_file)
+        };
+        Ok(Some(Arc::new(design::load(&path)?)))
     }
 }
 
@@ -64,6 +97,7 @@ impl Core {
 pub struct Snapshot {
     state: State,
     values: Values,
+    design_file: String,
     start_time: f64,
     stop_time: Option<f64>,
     simulation: Option<SimulationState>,
@@ -77,6 +111,7 @@ impl Snapshot {
         Snapshot {
             state: core.state,
             values: core.values.clone(),
+            design_file: core.design_file.clone(),
             start_time: core.start_time,
             stop_time: core.stop_time,
             simulation: match &core.simulation {
@@ -88,27 +123,38 @@ impl Snapshot {
     }
 
     /// The Core this FMU state restores, in place of `current`: its simulation rebuilt from
-    /// the parameters, or, when `current`'s simulation is of the same parameters, that one's
-    /// constants put into the saved state. `current` is not changed.
+    /// the parameters and the design, or, when `current`'s simulation is of the same
+    /// parameters and design file, that one's constants put into the saved state. `current` is
+    /// not changed. The design file is read again unless `current` read the same one.
     pub fn restore(&self, current: &Core) -> Result<Core, String> {
+        let same_file = self.design_file == current.design_file;
+        let mut core = Core {
+            design_file: self.design_file.clone(),
+            design: current.design.clone(),
+            ..Core::new()
+        };
+        let file = core.file_design()?;
+        core.design = file.clone().map(|d| (self.design_file.clone(), d));
         let simulation = match &self.simulation {
             None => None,
             Some(x) => {
                 let parameters = self.values.parameters()?;
                 let inputs = self.values.inputs()?;
                 Some(match &current.simulation {
-                    Some(sim) if *sim.parameters() == parameters => {
+                    Some(sim) if same_file && *sim.parameters() == parameters => {
                         let mut sim = sim.clone();
                         sim.set_state(inputs, x.clone())?;
                         sim
                     }
-                    _ => Simulation::restore(parameters, inputs, x.clone())?,
+                    _ => Simulation::restore(file.as_deref(), parameters, inputs, x.clone())?,
                 })
             }
         };
         Ok(Core {
             state: self.state,
             values: self.values.clone(),
+            design_file: core.design_file,
+            design: core.design,
             start_time: self.start_time,
             stop_time: self.stop_time,
             dirty: simulation.is_none(),
@@ -219,7 +265,10 @@ impl Snapshot {
                 }
                 continue;
             }
-            if !matches!(v.causality, Causality::Input | Causality::Parameter) {
+            // The design file's name is a string of any value; its slot holds no number.
+            if !matches!(v.causality, Causality::Input | Causality::Parameter)
+                || v.ty == VarType::String
+            {
                 continue;
             }
             let typed = match v.ty {
@@ -371,6 +420,16 @@ mod tests {
             .set(crate::fmi::variables::slot::BLADE_ELEMENTS, 16.0);
         let blob = other.serialize().unwrap();
         let why = Snapshot::deserialize(&blob).unwrap_err();
+        assert!(why.contains("45 elements is not 16"), "{why}");
+        // 45 elements could be 5 on each of 9 blades of some design, not of this one's 3.
+        other
+            .values
+            .set(crate::fmi::variables::slot::BLADE_ELEMENTS, 5.0);
+        let blob = other.serialize().unwrap();
+        let why = Snapshot::deserialize(&blob)
+            .unwrap()
+            .restore(&Core::new())
+            .unwrap_err();
         assert!(why.contains("wake elements"), "{why}");
     }
 }

@@ -1,10 +1,23 @@
 //! The simulation's interface types, [`Parameters`] and [`Inputs`]: one field per parameter and
 //! input of `modelDescription/variables.toml`, generated from it by build.rs with their start
-//! values as `Default`, their declared ranges ([`range`]) and enumerations; and the checks of
-//! what the ranges cannot say.
+//! values as `Default`, their declared ranges ([`range`]) and enumerations, and the design
+//! parameters ([`DESIGN_PARAMETERS`]); and the checks of what the ranges cannot say.
 
-use super::layout::CABLE_ATTACHMENT;
+use crate::design::Design;
 use serde::{Deserialize, Serialize};
+
+/// A parameter that sets one constant of the design: its name, the design file's key, its
+/// unit, its start value (the built-in design's), and how to read it from the parameters and
+/// read or write it in a design.
+pub struct DesignParameter {
+    pub name: &'static str,
+    pub key: &'static str,
+    pub unit: &'static str,
+    pub start: f64,
+    pub get: fn(&Parameters) -> f64,
+    pub set: fn(&mut Design, f64),
+    pub of: fn(&Design) -> f64,
+}
 
 include!(concat!(env!("OUT_DIR"), "/interface.rs"));
 
@@ -39,9 +52,9 @@ impl Inputs {
     }
 }
 
-/// Parameters and inputs a simulation can be built from: each within its declared range, and
-/// together a turbine that fits its site.
-pub fn validate(p: &Parameters, inputs: &Inputs) -> Result<(), String> {
+/// Parameters and inputs a simulation of `design` can be built from: each within its declared
+/// range, and together a turbine that fits its site.
+pub fn validate(p: &Parameters, inputs: &Inputs, design: &Design) -> Result<(), String> {
     p.check_ranges()?;
     inputs.check_ranges()?;
     if p.rotor_sense_1 == 0 || p.rotor_sense_2 == 0 {
@@ -56,7 +69,7 @@ pub fn validate(p: &Parameters, inputs: &Inputs) -> Result<(), String> {
             p.initial_depth, p.seabed_depth
         ));
     }
-    let reach = p.seabed_depth - p.initial_depth - CABLE_ATTACHMENT.z;
+    let reach = p.seabed_depth - p.initial_depth - design.body.cable_attachment.z;
     if p.internal_cable && p.cable_length <= reach {
         return Err(format!(
             "cable_length {} m is shorter than the {reach} m from the anchor up to the body at initial_depth",
@@ -73,8 +86,9 @@ mod tests {
     #[test]
     fn the_defaults_are_valid_and_every_range_is_checked() {
         let (p, i) = (Parameters::default(), Inputs::default());
-        validate(&p, &i).unwrap();
-        let refused = |p: Parameters| validate(&p, &Inputs::default()).unwrap_err();
+        let d = Design::seed();
+        validate(&p, &i, &d).unwrap();
+        let refused = |p: Parameters| validate(&p, &Inputs::default(), &d).unwrap_err();
         let e = refused(Parameters {
             cable_segments: *range::CABLE_SEGMENTS.end() + 1,
             ..Parameters::default()
@@ -96,6 +110,7 @@ mod tests {
                 fill_aft: 1.5,
                 ..Inputs::default()
             },
+            &d,
         )
         .unwrap_err();
         assert_eq!(e, "fill_aft must lie in [0, 1], got 1.5");

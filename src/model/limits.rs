@@ -2,10 +2,9 @@
 //! checks after a step that stop a non-finite, diverged or grounded solution before it reads
 //! as a result.
 
-use super::{Simulation, HUBS};
+use super::Simulation;
 use crate::physics::body::frames;
 use crate::physics::body::rigid_body;
-use crate::physics::rotor::fau_20m::TIP_RADIUS;
 use nalgebra::Vector3;
 
 /// Flow speed × sub-step below which the rotors' spin stays stable under their held loads [m].
@@ -99,7 +98,7 @@ impl Simulation {
         let body = self.body();
         // The fastest water the body meets, or the largest flow_speed the interface takes.
         let flow = self.flow.mean_speed(body.position.z).max(10.0);
-        let rotor_limit = DIVERGED_TIP_SPEED_RATIO * flow / TIP_RADIUS;
+        let rotor_limit = DIVERGED_TIP_SPEED_RATIO * flow / self.p.design.rotor.tip_radius;
         let limits = [
             (
                 "body speed",
@@ -149,8 +148,10 @@ impl Simulation {
             .fold(f64::MIN, f64::max);
         // A disc of radius R about the shaft a reaches R·√(1 − a_z²) below its hub.
         let a_z = (rot * Vector3::x()).z;
-        let rim = TIP_RADIUS * (1.0 - a_z * a_z).max(0.0).sqrt();
-        HUBS.iter()
+        let rim = self.p.design.rotor.tip_radius * (1.0 - a_z * a_z).max(0.0).sqrt();
+        self.p
+            .hubs
+            .iter()
             .map(|h| s.position.z + (rot * h).z + rim)
             .fold(hull, f64::max)
     }

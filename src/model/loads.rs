@@ -2,7 +2,7 @@
 //! gravity and buoyancy, hull drag, the wing, the mooring, and the rotors with their gyroscopic
 //! moment. Each part samples the water through the one flow field.
 
-use super::{attachment, Part, Simulation, CABLE_ATTACHMENT};
+use super::{Part, Simulation};
 use crate::physics::body::frames;
 use crate::physics::body::kinematics::BodyMotion;
 use crate::physics::body::rigid_body::{gyroscopic_moment, BodyState};
@@ -78,9 +78,10 @@ impl Simulation {
             total += wing.loads(&at_wing).wrench;
         }
         if self.includes(Part::Mooring) {
-            let (top, top_vel) = attachment(s);
+            let (top, top_vel) = self.p.attachment(s);
             let cable = self.cable_force(&top, &top_vel, cable_ahead, t);
-            total += Wrench::at(&CABLE_ATTACHMENT, rot.inverse_transform_vector(&cable));
+            let cap = &self.p.design.body.cable_attachment;
+            total += Wrench::at(cap, rot.inverse_transform_vector(&cable));
         }
         total
     }

@@ -7,7 +7,9 @@
 //! - `mod.rs`: the [`Simulation`], its construction and its stepping;
 //! - `interface.rs`: its [`Parameters`] and [`Inputs`] (generated from the variable table) and
 //!   their validation;
-//! - `layout.rs`: where the parts sit on the body: hubs, cable attachment point, rotor axis;
+//! - `design_parameters.rs`: the design a run is of, a design file's or the built-in one with
+//!   the design parameters on top;
+//! - `layout.rs`: where the cable meets the body;
 //! - `loads.rs`: the sum of the parts' loads on the body;
 //! - `limits.rs`: the sub-step the rotors need, and the checks that end a step which diverged
 //!   or hit the seabed;
@@ -20,6 +22,7 @@
 //! (m) apart: the run's constants are shared by its copies, the states are what an FMU state
 //! saves, and the scratch is refilled from them.
 
+mod design_parameters;
 mod interface;
 mod layout;
 mod limits;
@@ -30,17 +33,16 @@ mod static_start;
 #[cfg(feature = "testing")]
 mod testing;
 
-pub use interface::{GeneratorControl, Inputs, Parameters};
-use layout::attachment;
-pub use layout::{CABLE_ATTACHMENT, HUBS, ROTOR_AXIS_DEPTH};
+pub use design_parameters::{resolve as resolve_design, DesignValue, Origin};
+pub use interface::{DesignParameter, GeneratorControl, Inputs, Parameters, DESIGN_PARAMETERS};
 pub use outputs::{Outputs, RotorOutputs, CABLE_SHAPE_POINTS};
 pub use state::SimulationState;
 #[cfg(feature = "testing")]
 pub use testing::Options;
 
-use crate::physics::body::added_mass;
+use crate::design::Design;
 use crate::physics::body::frames;
-use crate::physics::body::hull::{Hull, TANK_DIAMETER, WING_CHORD, WING_SPAN, WING_THICKNESS};
+use crate::physics::body::hull::Hull;
 use crate::physics::body::mass::{DryBody, MassProperties};
 use crate::physics::body::rigid_body::{self, gyroscopic_moment, BodyState, BodyVector};
 use crate::physics::body::tank::BallastTank;
@@ -48,10 +50,7 @@ use crate::physics::body::wrench::Wrench;
 use crate::physics::controller::DepthController;
 use crate::physics::flow::Flow;
 use crate::physics::integrator::rk4;
-use crate::physics::mooring::cable::{Cable, CableParams, CableProperties, CableState};
-use crate::physics::polar::Polar;
-use crate::physics::rotor::fau_20m::{self, FAU_ROTOR, TIP_RADIUS};
-use crate::physics::rotor::generator::torque_gain;
+use crate::physics::mooring::cable::{Cable, CableParams, CableState};
 use crate::physics::rotor::{Rotor, RotorLoads, RotorParams};
 use crate::physics::wing::Wing;
 use nalgebra::{Matrix6, Vector3};
@@ -75,10 +74,14 @@ pub struct Simulation {
     m: AssemblyScratch,
 }
 
-/// What a run is built from and never changes: its parameters and the body's parts.
+/// What a run is built from and never changes: its parameters, its design and the body's parts.
 #[derive(Debug)]
 struct Constants {
     parameters: Parameters,
+    /// The design with the design parameters on top.
+    design: Design,
+    /// The rotor hubs, body frame [m].
+    hubs: [Vector3<f64>; 2],
     dry: DryBody,
     tank: BallastTank,
     hull: Hull,
@@ -157,42 +160,49 @@ impl HeldRotorLoads {
     }
 }
 
-/// The parts a run of `parameters` is made of, with the flow of `inputs`: the body's, the
-/// rotors' and the cable's constants, the mean current and the controller's gains; an error
-/// for parameters or inputs no simulation can be built from.
-fn parts(parameters: Parameters, inputs: &Inputs) -> Result<Parts, String> {
-    interface::validate(&parameters, inputs)?;
-    let blade: Arc<[_]> = fau_20m::blade(parameters.blade_elements)?.into();
+/// The parts a run of `parameters` is made of, with the design of `file` (the built-in one
+/// for none) and the flow of `inputs`: the body's, the rotors' and the cable's constants, the
+/// mean current and the controller's gains; an error for parameters or inputs no simulation
+/// can be built from.
+fn parts(file: Option<&Design>, parameters: Parameters, inputs: &Inputs) -> Result<Parts, String> {
+    let (design, _) = design_parameters::resolve(file, &parameters)?;
+    interface::validate(&parameters, inputs, &design)?;
+    let geometry = design.rotor_geometry();
+    let blade: Arc<[_]> = design
+        .rotor
+        .table
+        .elements(&geometry, parameters.blade_elements)?
+        .into();
     let senses = [parameters.rotor_sense_1, parameters.rotor_sense_2];
+    let hubs = design.hubs();
     let rotors = [0, 1].map(|k| RotorParams {
         blade: blade.clone(),
-        geometry: FAU_ROTOR,
-        hub: HUBS[k],
+        geometry,
+        hub: hubs[k],
         sense: f64::from(senses[k]),
-        gain: torque_gain(TIP_RADIUS),
+        inertia: design.rotor.inertia,
+        gain: design.generator.gain,
+        efficiency: design.generator.efficiency,
+        lag_rate: design.generator.lag_rate,
+        water_density: design.water.density,
     });
     let cable = CableParams::new(
-        CableProperties::baseline(parameters.cable_length),
+        design.cable_properties(parameters.cable_length),
         parameters.cable_segments,
         parameters.seabed_depth,
-    );
-    let wing = Wing::new(
-        Polar::wing()?,
-        TANK_DIAMETER / 2.0,
-        WING_SPAN,
-        WING_CHORD,
-        WING_THICKNESS,
     );
     let p = &parameters;
     let flow = Flow::sheared(inputs.flow_speed, p.current_shear, p.shear_reference_depth);
     let controller = DepthController::new(p.kp, p.ki);
     let constants = Constants {
+        dry: design.dry_body(),
+        tank: design.ballast_tank(),
+        hull: design.hull(),
+        wing: design.wing()?,
+        added_mass: design.added_mass(),
+        hubs,
+        design,
         parameters,
-        dry: DryBody::baseline(),
-        tank: BallastTank::baseline(),
-        hull: Hull::baseline(),
-        wing,
-        added_mass: added_mass::hull_added_mass(&Hull::geometry()),
     };
     Ok(Parts {
         constants,
@@ -213,13 +223,24 @@ impl Simulation {
         inputs: Inputs,
         start: f64,
     ) -> Result<(Self, Option<String>), String> {
+        Self::of_design(None, parameters, inputs, start)
+    }
+
+    /// [`Simulation::new`] of the design `file` (the built-in design for none) with the
+    /// design parameters on top (`design_parameters.rs`).
+    pub fn of_design(
+        file: Option<&Design>,
+        parameters: Parameters,
+        inputs: Inputs,
+        start: f64,
+    ) -> Result<(Self, Option<String>), String> {
         let Parts {
             constants,
             rotors,
             cable,
             flow,
             controller,
-        } = parts(parameters, &inputs)?;
+        } = parts(file, parameters, &inputs)?;
         let p = &constants.parameters;
         let anchor = Vector3::new(0.0, 0.0, p.seabed_depth);
         let x = if p.internal_cable {
@@ -233,7 +254,7 @@ impl Simulation {
             velocity: Vector3::zeros(),
             rate: Vector3::zeros(),
         };
-        let top = attachment(&body).0;
+        let top = constants.attachment(&body).0;
         let n = p.cable_segments;
         let nodes = Cable::catenary_shape(cable.properties(), &anchor, &top, n)
             .unwrap_or_else(|| straight_line(&anchor, &top, n));
@@ -357,7 +378,7 @@ impl Simulation {
             return Ok(None);
         }
         let b = self.body();
-        let centre_depth = b.position.z + ROTOR_AXIS_DEPTH;
+        let centre_depth = b.position.z + self.p.design.rotor.axis_depth;
         let mean_speed = self.flow.mean_speed(centre_depth);
         if mean_speed <= 0.0 {
             return Ok(Some(format!(
@@ -398,6 +419,11 @@ impl Simulation {
 
     pub fn parameters(&self) -> &Parameters {
         &self.p.parameters
+    }
+
+    /// The run's design, with the design parameters on top.
+    pub fn design(&self) -> &Design {
+        &self.p.design
     }
 
     #[cfg(feature = "testing")]
@@ -499,7 +525,7 @@ impl Simulation {
                 self.x.time + (i + 1) as f64 * dt
             };
             let start = BodyState::from_vector(&self.x.body);
-            let top_start = attachment(&start).0;
+            let top_start = self.p.attachment(&start).0;
             // The rotors' loads are held over the step at their value extrapolated to its
             // middle: they change with the induction state and the spin, both integrated
             // below, and their iteration-free evaluation is still the dearest force model.
@@ -548,7 +574,7 @@ impl Simulation {
                 }
             }
             if self.includes(Part::Mooring) && self.p.parameters.internal_cable {
-                let top_end = attachment(&BodyState::from_vector(&x)).0;
+                let top_end = self.p.attachment(&BodyState::from_vector(&x)).0;
                 self.cable.advance(dt, &top_start, &top_end, &self.flow, t);
             }
             let body = BodyState::from_vector(&self.x.body);
@@ -588,6 +614,13 @@ impl Simulation {
 }
 
 /// The mass properties of the body of `constants` with its chambers `fills` full.
+impl Constants {
+    /// Earth-frame position and velocity of the cable attachment point of the body in `body`.
+    fn attachment(&self, body: &BodyState) -> (Vector3<f64>, Vector3<f64>) {
+        layout::attachment(body, &self.design.body.cable_attachment)
+    }
+}
+
 fn mass_properties(constants: &Constants, fills: [f64; 2]) -> MassProperties {
     MassProperties::new(
         &constants.dry,

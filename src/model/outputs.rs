@@ -2,10 +2,9 @@
 //! each rotor with its generator, all at the present state ([`Simulation::outputs`]).
 
 use super::loads::motion;
-use super::{attachment, Part, Simulation, HUBS};
+use super::{Part, Simulation};
 use crate::physics::body::frames;
-use crate::physics::rotor::fau_20m::TIP_RADIUS;
-use crate::physics::rotor::RotorLoads;
+use crate::physics::rotor::{Rotor, RotorLoads};
 use crate::physics::wing::WingLoads;
 use nalgebra::Vector3;
 
@@ -71,21 +70,22 @@ pub struct RotorOutputs {
 }
 
 impl RotorOutputs {
-    fn new(l: &RotorLoads, speed: f64) -> Self {
-        let area = std::f64::consts::PI * TIP_RADIUS * TIP_RADIUS;
+    fn new(rotor: &Rotor, l: &RotorLoads, speed: f64) -> Self {
+        let tip = rotor.params().geometry.tip;
+        let area = std::f64::consts::PI * tip * tip;
         let v = l.inflow;
-        let q = 0.5 * crate::physics::constants::WATER_DENSITY * area * v * v;
+        let q = 0.5 * rotor.params().water_density * area * v * v;
         let (cp, ct, tsr) = if v > 0.0 {
             (
                 l.hydro_torque * speed / (q * v),
                 l.thrust / q,
-                speed * TIP_RADIUS / v,
+                speed * tip / v,
             )
         } else {
             (0.0, 0.0, 0.0)
         };
         RotorOutputs {
-            power: l.electrical_power(speed),
+            power: rotor.electrical_power(l, speed),
             thrust: l.thrust,
             hydro_torque: l.hydro_torque,
             generator_torque: l.generator_torque,
@@ -102,7 +102,7 @@ impl RotorOutputs {
 impl Simulation {
     pub fn outputs(&self) -> Outputs {
         let s = self.body();
-        let (top, top_vel) = attachment(&s);
+        let (top, top_vel) = self.p.attachment(&s);
 
         let (roll, pitch, yaw) = frames::euler_angles(&s.attitude);
         let v = s.earth_velocity();
@@ -158,7 +158,10 @@ impl Simulation {
                     .m
                     .rotor_loads_now
                     .unwrap_or_else(|| self.rotor_loads(self.x.time, &s));
-                [0, 1].map(|k| RotorOutputs::new(&l[k], self.rotors[k].speed()))
+                [0, 1].map(|k| {
+                    let r = &self.rotors[k];
+                    RotorOutputs::new(r, &l[k], r.speed())
+                })
             },
             control_command: if self.p.parameters.depth_control {
                 self.controller.x.last
@@ -166,7 +169,7 @@ impl Simulation {
                 0.5 * (self.inputs.fill_fore + self.inputs.fill_aft)
             },
             control_integral: self.controller.x.integral,
-            hub_flow_speed: HUBS.map(|h| {
+            hub_flow_speed: self.p.hubs.map(|h| {
                 let p = s.position + s.attitude * h;
                 self.flow.velocity(&p, self.x.time).norm()
             }),

@@ -4,11 +4,11 @@
 //! as the saved one would have.
 
 use super::{mass_properties, parts, AssemblyState, Parts, Simulation};
+use crate::design::Design;
 use crate::model::interface::{Inputs, Parameters};
 use crate::physics::controller::ControllerState;
 use crate::physics::flow::turbulence::TurbulenceSpec;
 use crate::physics::mooring::cable::{Cable, CableState};
-use crate::physics::rotor::fau_20m::FAU_ROTOR;
 use crate::physics::rotor::{Rotor, RotorState};
 use serde::{Deserialize, Serialize};
 
@@ -24,10 +24,21 @@ pub struct SimulationState {
 }
 
 impl SimulationState {
-    /// An error if this cannot be the state of a simulation of `parameters`: its rotors have
-    /// another number of blade elements, or its cable of segments.
+    /// An error if this cannot be the state of a simulation of `parameters`, of any design:
+    /// its rotors' elements are not `blade_elements` on each of as many blades as a design may
+    /// have, or not as many on both, or its cable has another number of segments. The restore
+    /// checks the elements against the design's blades.
     pub fn check_fits(&self, parameters: &Parameters) -> Result<(), String> {
-        let elements = FAU_ROTOR.blades * parameters.blade_elements;
+        let per_blade = parameters.blade_elements;
+        let elements = self.rotors[0].elements();
+        let blades = elements / per_blade;
+        if !elements.is_multiple_of(per_blade) || !(1..=crate::design::MAX_BLADES).contains(&blades)
+        {
+            return Err(format!(
+                "a rotor state of {elements} elements is not {per_blade} on each of 1 to {} blades",
+                crate::design::MAX_BLADES
+            ));
+        }
         for r in &self.rotors {
             r.check_elements(elements)?;
         }
@@ -50,6 +61,7 @@ impl Simulation {
     /// The simulation of `parameters` and `inputs` in `state`, which a simulation of the same
     /// parameters gave; an error if the state does not fit them.
     pub fn restore(
+        file: Option<&Design>,
         parameters: Parameters,
         inputs: Inputs,
         state: SimulationState,
@@ -60,7 +72,7 @@ impl Simulation {
             cable,
             mut flow,
             mut controller,
-        } = parts(parameters, &inputs)?;
+        } = parts(file, parameters, &inputs)?;
         let [s0, s1] = state.rotors;
         let rotors = [Rotor::with_state(r0, s0)?, Rotor::with_state(r1, s1)?];
         let cable = Cable::with_state(cable, state.cable)?;

@@ -11,7 +11,7 @@
 //! `initial_depth` and level attitude.
 
 use super::loads::motion;
-use super::{attachment, Simulation};
+use super::Simulation;
 use crate::physics::body::frames;
 use crate::physics::body::rigid_body::BodyState;
 use nalgebra::{DMatrix, DVector, Vector3};
@@ -170,7 +170,7 @@ fn residual(
     };
     sim.set_body(&body);
     sim.balance_rotors(&body);
-    let top = attachment(&body).0;
+    let top = sim.p.attachment(&body).0;
     let flow = sim.flow().clone();
     let time = sim.time();
     let cable = sim.cable_mut();

@@ -1,7 +1,4 @@
-//! Constants of the environment.
-
-/// Sea water density of the seed paper (slides: ρ = 1030 kg/m³).
-pub const WATER_DENSITY: f64 = 1030.0;
+//! Constants of nature. The water's density is the design's (`crate::design`).
 
 /// Standard acceleration of gravity (3rd CGPM, 1901).
 pub const GRAVITY: f64 = 9.80665;

@@ -14,4 +14,6 @@ pub mod integrator;
 pub mod mooring;
 pub mod polar;
 pub mod rotor;
+#[cfg(test)]
+pub mod test_fixtures;
 pub mod wing;

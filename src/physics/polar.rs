@@ -1,16 +1,13 @@
 //! Lift, drag and moment coefficients against angle of attack, from a table over the full circle.
 //!
-//! The main wing's table, `data/wing_polar.csv` (made by `python/tools/make_wing_polar.py`:
+//! The seed design's wing table, `data/wing_polar.csv` (made by `python/tools/make_wing_polar.py`:
 //! NeuralFoil NACA 4412 section at Re 7.6e6, lifting-line correction for aspect ratio 6,
-//! Viterna-Corrigan beyond stall), is compiled into the binary as [`WING_POLAR_CSV`], so the FMU
-//! needs no data file at run time.
+//! Viterna-Corrigan beyond stall), is compiled into the binary with the built-in design
+//! (`crate::design`), so the FMU needs no data file at run time.
 //!
 //! Table format: lines starting with `#` are comments; the first other line is the header
 //! `alpha_deg,cl,cd,cm`; then one row per angle, strictly increasing from -180 to +180 deg,
 //! with equal values at both ends (the table is periodic).
-
-/// The main wing's finite-wing polar, embedded at compile time.
-pub const WING_POLAR_CSV: &str = include_str!("../../data/wing_polar.csv");
 
 const HEADER: &str = "alpha_deg,cl,cd,cm";
 /// Tolerance on the end angles and on the uniform-spacing test [deg].
@@ -170,9 +167,60 @@ impl Polar {
         })
     }
 
-    /// The main wing's polar, parsed from [`WING_POLAR_CSV`].
-    pub fn wing() -> Result<Self, String> {
-        Self::from_csv(WING_POLAR_CSV)
+    /// This finite wing's polar, made by lifting-line theory for aspect ratio `from`, carried
+    /// to aspect ratio `to` with the same span efficiency `e`: each row's angle moves by the
+    /// change of induced angle CL·Δ and its drag by the change of induced drag CL²·Δ, with
+    /// Δ = 1/(π e to) − 1/(π e from), and the result is resampled onto this table's angles.
+    /// Applied over the whole circle: beyond stall it keeps the table's own (Viterna) form and
+    /// moves it by the same induced terms, which is the lifting line's reach, not beyond. The
+    /// same aspect ratio gives this polar unchanged.
+    pub fn with_aspect_ratio(&self, from: f64, to: f64, e: f64) -> Result<Self, String> {
+        use std::f64::consts::{PI, TAU};
+        if from == to {
+            return Ok(self.clone());
+        }
+        let delta = 1.0 / (PI * e * to) - 1.0 / (PI * e * from);
+        let n = self.alpha.len();
+        // One period of the moved rows (without the repeated +180° row), then a row either side
+        // from the neighbouring periods, so that every angle of this table falls inside.
+        let moved: Vec<f64> = (0..n - 1)
+            .map(|i| self.alpha[i] + self.cl[i] * delta)
+            .collect();
+        if let Some(k) = moved.windows(2).position(|w| w[1] <= w[0]) {
+            return Err(format!(
+                "the wing polar cannot be carried from aspect ratio {from} to {to}: its angles \
+                 cross near {:.1} deg (the lift falls too steeply there for the lifting line)",
+                self.alpha[k + 1].to_degrees()
+            ));
+        }
+        let row = |i: usize| -> (f64, f64, f64, f64) {
+            let k = i % (n - 1);
+            let period = (i / (n - 1)) as f64;
+            let (cl, cd, cm) = (self.cl[k], self.cd[k], self.cm[k]);
+            (moved[k] + TAU * period, cl, cd + cl * cl * delta, cm)
+        };
+        // Rows n−1 … 3(n−1) of the periodic sequence, shifted back one period.
+        let rows: Vec<(f64, f64, f64, f64)> = (0..3 * (n - 1))
+            .map(|i| {
+                let (a, cl, cd, cm) = row(i);
+                (a - TAU, cl, cd, cm)
+            })
+            .collect();
+        let mut cl = Vec::with_capacity(n);
+        let mut cd = Vec::with_capacity(n);
+        let mut cm = Vec::with_capacity(n);
+        for &a in &self.alpha {
+            let j = rows.partition_point(|r| r.0 <= a).clamp(1, rows.len() - 1);
+            let (lo, hi) = (rows[j - 1], rows[j]);
+            let t = (a - lo.0) / (hi.0 - lo.0);
+            cl.push(lo.1 + t * (hi.1 - lo.1));
+            cd.push(lo.2 + t * (hi.2 - lo.2));
+            cm.push(lo.3 + t * (hi.3 - lo.3));
+        }
+        // Both ends are the same angle of the circle: make them the same number.
+        (cl[n - 1], cd[n - 1], cm[n - 1]) = (cl[0], cd[0], cm[0]);
+        let alpha_deg = self.alpha.iter().map(|a| a.to_degrees()).collect();
+        Self::from_table(alpha_deg, cl, cd, cm)
     }
 
     /// `(cl, cd, cm)` at angle of attack `alpha_rad` (any value; wrapped into [-pi, pi)),
@@ -227,6 +275,45 @@ mod tests {
     use super::*;
 
     const TOLERANCE: f64 = 1e-12;
+    const WING_POLAR_CSV: &str = include_str!("../../data/wing_polar.csv");
+
+    fn wing() -> Polar {
+        Polar::from_csv(WING_POLAR_CSV).unwrap()
+    }
+
+    /// dCL/dα over ±1° about `alpha_deg` [1/rad].
+    fn slope(p: &Polar, alpha_deg: f64) -> f64 {
+        let at = |d: f64| p.coefficients((alpha_deg + d).to_radians()).0;
+        (at(1.0) - at(-1.0)) / 2f64.to_radians()
+    }
+
+    #[test]
+    fn a_longer_wing_follows_the_lifting_line() {
+        use std::f64::consts::PI;
+        let p = wing();
+        assert_eq!(p.with_aspect_ratio(6.0, 6.0, 0.9).unwrap(), p);
+        for to in [4.0, 12.0, 18.0] {
+            let q = p.with_aspect_ratio(6.0, to, 0.9).unwrap();
+            assert!(q.is_uniform() && q.len() == p.len());
+            // 1/a = 1/a0 + 1/(π e AR): the slopes' inverses differ by the change of 1/(π e AR).
+            let delta = 1.0 / (PI * 0.9 * to) - 1.0 / (PI * 0.9 * 6.0);
+            // The same lift in both: 2° of the table moves by its induced angle's change.
+            let moved = 2.0 + (p.coefficients(2f64.to_radians()).0 * delta).to_degrees();
+            let (a6, a) = (slope(&p, 2.0), slope(&q, moved));
+            assert!(
+                ((1.0 / a - 1.0 / a6) / delta - 1.0).abs() < 0.02,
+                "AR {to}: slope {a} against {a6}"
+            );
+            // The induced drag at the same lift changes by CL²·Δ.
+            let (cl, cd, _) = p.coefficients(4f64.to_radians());
+            let shifted = 4f64.to_radians() + cl * delta;
+            let (cl2, cd2, _) = q.coefficients(shifted);
+            assert!((cl2 - cl).abs() < 2e-3 && (cd2 - cd - cl * cl * delta).abs() < 2e-4);
+            // Still one period: both ends the same.
+            let (a, b) = (q.coefficients(-PI), q.coefficients(PI - 1e-12));
+            assert!((a.0 - b.0).abs() < 1e-9 && (a.1 - b.1).abs() < 1e-9);
+        }
+    }
 
     fn rows(text: &str) -> Vec<[f64; 4]> {
         text.lines()
@@ -252,7 +339,7 @@ mod tests {
 
     #[test]
     fn wing_table_parses_uniform_and_exact_at_every_row() {
-        let polar = Polar::wing().expect("embedded wing polar parses");
+        let polar = wing();
         assert!(polar.is_uniform());
         let table = rows(WING_POLAR_CSV);
         assert_eq!(polar.len(), table.len());
@@ -265,7 +352,7 @@ mod tests {
 
     #[test]
     fn wing_table_interpolates_linearly_between_rows() {
-        let polar = Polar::wing().unwrap();
+        let polar = wing();
         let table = rows(WING_POLAR_CSV);
         for w in table.windows(2).step_by(37) {
             let (r0, r1) = (w[0], w[1]);
@@ -286,7 +373,7 @@ mod tests {
 
     #[test]
     fn wing_table_is_sane_where_the_turbine_flies() {
-        let polar = Polar::wing().unwrap();
+        let polar = wing();
         let (cl, cd, cm) = polar.coefficients(4f64.to_radians());
         assert!((0.6..0.8).contains(&cl), "cl(4 deg) = {cl}");
         assert!((0.02..0.05).contains(&cd), "cd(4 deg) = {cd}");
@@ -312,7 +399,7 @@ mod tests {
     #[test]
     fn wraps_around_at_plus_minus_180() {
         use std::f64::consts::PI;
-        for polar in [Polar::wing().unwrap(), Polar::from_csv(UNEVEN).unwrap()] {
+        for polar in [wing(), Polar::from_csv(UNEVEN).unwrap()] {
             let at_pi = polar.coefficients(PI);
             assert!(close(at_pi, polar.coefficients(-PI)));
             assert!(close(at_pi, polar.coefficients(3.0 * PI)));
@@ -340,7 +427,7 @@ mod tests {
 
     #[test]
     fn non_finite_angle_gives_non_finite_coefficients() {
-        let polar = Polar::wing().unwrap();
+        let polar = wing();
         let (cl, cd, cm) = polar.coefficients(f64::NAN);
         assert!(cl.is_nan() && cd.is_nan() && cm.is_nan());
         let (cl, _, _) = polar.coefficients(f64::INFINITY);

@@ -1,12 +1,12 @@
-//! The main wing by strip theory: two 15 m spans between the tank and the nacelles, 5 m chord,
-//! rigidly set at +4° to the body x axis (seed Table 2 and §3).
+//! The main wing by strip theory: two spans between the tank and the nacelles, rigidly set at an
+//! incidence to the body x axis (the seed's: 15 m each, 5 m chord, +4°; Table 2 and §3).
 //!
 //! Each strip sees its own relative water velocity — the undisturbed flow at the strip's
 //! quarter chord minus the body's motion there (translation and rotation) — of which only the
 //! components in the section's plane count (the seed slides' V^i). Its angle of attack is the
 //! flow's incidence on the chord line; lift acts normal to that flow, drag along it, and the
-//! section moment about the quarter chord, from the finite-span section polar in
-//! `data/wing_polar.csv` (Cl, Cd, Cm over ±180°). Lift and drag resolved on the chord give the
+//! section moment about the quarter chord, from the design's finite-span polar (Cl, Cd, Cm over
+//! ±180°; the seed's is `data/wing_polar.csv`). Lift and drag resolved on the chord give the
 //! slides' tangential and axial coefficients C_t = C_D cos α − C_L sin α and C_a = C_D sin α −
 //! C_L cos α (signs as the slides', forces opposite to the coefficients); the sum is the same.
 //! Near the surface each strip's loads scale with its submerged fraction, as the hull's do.
@@ -14,12 +14,9 @@
 use super::body::hull::submerged_fraction;
 use super::body::kinematics::BodyMotion;
 use super::body::wrench::Wrench;
-use super::constants::WATER_DENSITY;
 use super::polar::Polar;
 use nalgebra::Vector3;
 
-/// Static pitch of the chord line to body x (seed §3: +4°, near the section's best lift).
-pub const WING_PITCH: f64 = 4.0 * std::f64::consts::PI / 180.0;
 /// Strips per side: ten of 1.5 m.
 const STRIPS_PER_SIDE: usize = 10;
 
@@ -32,6 +29,9 @@ pub struct Wing {
     span: f64,
     chord: f64,
     thickness: f64,
+    /// Static pitch of the chord line to body x [rad].
+    incidence: f64,
+    water_density: f64,
 }
 
 /// The wing's loads and what it saw.
@@ -46,8 +46,17 @@ pub struct WingLoads {
 }
 
 impl Wing {
-    /// The seed's wing from the tank wall (y = ±`root`) outwards over `span` per side.
-    pub fn new(polar: Polar, root: f64, span: f64, chord: f64, thickness: f64) -> Self {
+    /// A wing from the tank wall (y = ±`root`) outwards over `span` per side, its chord set at
+    /// `incidence` to body x, in water of `water_density`.
+    pub fn new(
+        polar: Polar,
+        root: f64,
+        span: f64,
+        chord: f64,
+        thickness: f64,
+        incidence: f64,
+        water_density: f64,
+    ) -> Self {
         let ds = span / STRIPS_PER_SIDE as f64;
         // Chord centred on x = 0, leading edge forward: the quarter chord at x = +c/4.
         let quarter = chord / 4.0;
@@ -64,6 +73,8 @@ impl Wing {
             span: ds,
             chord,
             thickness,
+            incidence,
+            water_density,
         }
     }
 
@@ -85,9 +96,10 @@ impl Wing {
                 continue;
             }
             // Water arriving from ahead and below (−x, −z) meets the chord at a positive angle.
-            let alpha = (-uz).atan2(-ux) + WING_PITCH;
+            let alpha = (-uz).atan2(-ux) + self.incidence;
             let (cl, cd, cm) = self.polar.coefficients(alpha);
-            let q = 0.5 * WATER_DENSITY * speed2 * area * submerged_fraction(at.z, self.thickness);
+            let q =
+                0.5 * self.water_density * speed2 * area * submerged_fraction(at.z, self.thickness);
             let speed = speed2.sqrt();
             let along = Vector3::new(ux, 0.0, uz) / speed;
             // Normal to the flow, towards the upper side for positive lift.
@@ -124,8 +136,14 @@ mod tests {
         })
     }
 
+    const WING_PITCH: f64 = 4.0 * std::f64::consts::PI / 180.0;
+
+    fn polar() -> Polar {
+        crate::physics::test_fixtures::wing_polar()
+    }
+
     fn wing() -> Wing {
-        Wing::new(Polar::wing().unwrap(), 1.1, 15.0, 5.0, 0.6)
+        Wing::new(polar(), 1.1, 15.0, 5.0, 0.6, WING_PITCH, 1030.0)
     }
 
     #[test]
@@ -135,7 +153,7 @@ mod tests {
         let l = at_rest(rot, Vector3::zeros(), &flow);
         assert!((l.angle_of_attack - WING_PITCH).abs() < 1e-12);
         // Lift up (−z in the level body), drag aft (−x: the water flows towards the tail).
-        let (cl, cd, _) = Polar::wing().unwrap().coefficients(WING_PITCH);
+        let (cl, cd, _) = polar().coefficients(WING_PITCH);
         let q = 0.5 * 1030.0 * 1.6 * 1.6 * 150.0;
         assert!((l.wrench.force.z + q * cl).abs() < 1e-6 * q);
         assert!((l.wrench.force.x + q * cd).abs() < 1e-6 * q);

@@ -1,4 +1,6 @@
-//! `cargo xtask fmu`: build the release cdylib and zip it with its model description.
+//! `cargo xtask fmu`: build the release cdylib and zip it with its model description, its
+//! documentation and, under resources/, the designs and their tables for users to start a
+//! variant from (the FMU reads its built-in design from the binary, not from there).
 
 use crate::{cargo, exec, root, target_dir, Result};
 use dual_rotor_oct::fmi::variables::{DOCUMENTATION_HTML, MODEL_DESCRIPTION_XML, MODEL_IDENTIFIER};
@@ -10,6 +12,9 @@ use zip::write::SimpleFileOptions;
 /// coupling guide, the frames figure): every file of this directory goes in, as the build
 /// script, which checks index.html's links against the same directory, expects.
 const DOCUMENTATION_DIR: &str = "documentation";
+/// The design files and the tables they name (`../data/…`), as resources/designs and
+/// resources/data, so that the relative names hold inside the FMU too.
+const RESOURCE_DIRS: [&str; 2] = ["designs", "data"];
 
 /// Builds the FMU and returns its path.
 pub fn run() -> Result<PathBuf> {
@@ -32,7 +37,10 @@ pub fn run() -> Result<PathBuf> {
             DOCUMENTATION_HTML.as_bytes().to_vec(),
         ),
     ];
-    entries.extend(documentation_files()?);
+    entries.extend(files_of(DOCUMENTATION_DIR, DOCUMENTATION_DIR)?);
+    for dir in RESOURCE_DIRS {
+        entries.extend(files_of(dir, &format!("resources/{dir}"))?);
+    }
     // Written to a temporary name and renamed, so a reader never sees a half-written FMU; the
     // name is per process because two builds may package at the same time.
     let partial = dir.join(format!(
@@ -46,9 +54,10 @@ pub fn run() -> Result<PathBuf> {
     Ok(path)
 }
 
-/// The files of documentation/, sorted by name, as the FMU's documentation/ holds them.
-fn documentation_files() -> Result<Vec<(String, Vec<u8>)>> {
-    let dir = root().join(DOCUMENTATION_DIR);
+/// The files of the project's directory `from`, sorted by name, as the FMU's directory `to`
+/// holds them.
+fn files_of(from: &str, to: &str) -> Result<Vec<(String, Vec<u8>)>> {
+    let dir = root().join(from);
     let listing =
         std::fs::read_dir(&dir).map_err(|e| format!("cannot read {}: {e}", dir.display()))?;
     let mut files = Vec::new();
@@ -56,18 +65,15 @@ fn documentation_files() -> Result<Vec<(String, Vec<u8>)>> {
         let entry = entry.map_err(|e| format!("cannot read {}: {e}", dir.display()))?;
         let path = entry.path();
         if !path.is_file() {
-            return Err(format!(
-                "{}: documentation/ holds files only",
-                path.display()
-            ));
+            return Err(format!("{}: {from}/ holds files only", path.display()));
         }
         let name = entry.file_name().to_string_lossy().into_owned();
-        if name == "index.html" {
+        if from == DOCUMENTATION_DIR && name == "index.html" {
             return Err(format!("{}: index.html is generated", path.display()));
         }
         let data =
             std::fs::read(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-        files.push((format!("documentation/{name}"), data));
+        files.push((format!("{to}/{name}"), data));
     }
     files.sort();
     Ok(files)

@@ -22,7 +22,6 @@
 //! not model either; kept alone, the Munk moment of the wing's 600 t heave added mass would pitch
 //! the body over in a minute. Kinetic energy ½νᵀ(M_RB + M_A)ν is still conserved without loads.
 
-use crate::physics::constants::WATER_DENSITY;
 use nalgebra::{Matrix3, Matrix6, Vector3};
 use std::f64::consts::PI;
 
@@ -49,10 +48,17 @@ pub fn prolate_spheroid_k1(slenderness: f64) -> f64 {
 }
 
 /// A cylinder along body x: `length`, `diameter`, centred at `centre`, strips of about 1 m.
-fn cylinder(m: &mut Matrix6<f64>, centre: Vector3<f64>, length: f64, diameter: f64, axial: f64) {
+fn cylinder(
+    m: &mut Matrix6<f64>,
+    rho: f64,
+    centre: Vector3<f64>,
+    length: f64,
+    diameter: f64,
+    axial: f64,
+) {
     let n = length.ceil() as usize;
     let dl = length / n as f64;
-    let across = WATER_DENSITY * PI * diameter * diameter / 4.0 * dl;
+    let across = rho * PI * diameter * diameter / 4.0 * dl;
     let a = Matrix3::from_diagonal(&Vector3::new(0.0, across, across));
     for i in 0..n {
         let x = -length / 2.0 + (i as f64 + 0.5) * dl;
@@ -68,20 +74,23 @@ fn cylinder(m: &mut Matrix6<f64>, centre: Vector3<f64>, length: f64, diameter: f
 /// The hull's added-mass matrix about the body origin, for ν = [v; ω] in body axes.
 pub fn hull_added_mass(geometry: &HullGeometry) -> Matrix6<f64> {
     let g = geometry;
+    let rho = g.water_density;
     let mut m = Matrix6::zeros();
     let tank_volume = PI * g.tank_diameter.powi(2) / 4.0 * g.tank_length;
     let k1 = prolate_spheroid_k1(g.tank_length / g.tank_diameter);
     cylinder(
         &mut m,
+        rho,
         Vector3::zeros(),
         g.tank_length,
         g.tank_diameter,
-        k1 * WATER_DENSITY * tank_volume,
+        k1 * rho * tank_volume,
     );
-    let disc = 8.0 / 3.0 * WATER_DENSITY * (g.nacelle_diameter / 2.0).powi(3);
+    let disc = 8.0 / 3.0 * rho * (g.nacelle_diameter / 2.0).powi(3);
     for side in [-1.0, 1.0] {
         cylinder(
             &mut m,
+            rho,
             Vector3::new(0.0, side * g.nacelle_y, 0.0),
             g.nacelle_length,
             g.nacelle_diameter,
@@ -93,11 +102,11 @@ pub fn hull_added_mass(geometry: &HullGeometry) -> Matrix6<f64> {
     let n = g.wing_span.ceil() as usize;
     let dl = g.wing_span / n as f64;
     let strip = Matrix3::from_diagonal(&Vector3::new(
-        WATER_DENSITY * PI * b * b * dl,
+        rho * PI * b * b * dl,
         0.0,
-        WATER_DENSITY * PI * a * a * dl,
+        rho * PI * a * a * dl,
     ));
-    let rotation = WATER_DENSITY * PI * (a * a - b * b).powi(2) / 8.0 * dl;
+    let rotation = rho * PI * (a * a - b * b).powi(2) / 8.0 * dl;
     for side in [-1.0, 1.0] {
         for i in 0..n {
             let y = side * (g.tank_diameter / 2.0 + (i as f64 + 0.5) * dl);
@@ -108,33 +117,50 @@ pub fn hull_added_mass(geometry: &HullGeometry) -> Matrix6<f64> {
     m
 }
 
-/// The dimensions the added mass needs (seed Table 2; see `hull.rs` for the layout).
+/// The hull's members as the design gives them (see `hull.rs` for the layout): dimensions [m],
+/// drag coefficients, the trim volume [m³] and the water's density [kg/m³].
 #[derive(Clone, Copy, Debug)]
 pub struct HullGeometry {
     pub tank_length: f64,
     pub tank_diameter: f64,
+    pub trim_volume: f64,
+    pub tank_axial_drag: f64,
+    pub tank_cross_drag: f64,
     pub nacelle_length: f64,
+    /// Outer diameter; the inner one is the flooded bore's.
     pub nacelle_diameter: f64,
+    pub nacelle_inner_diameter: f64,
+    pub nacelle_axial_drag: f64,
+    pub nacelle_cross_drag: f64,
     pub nacelle_y: f64,
     pub wing_span: f64,
     pub wing_chord: f64,
     pub wing_thickness: f64,
+    pub water_density: f64,
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
+    /// Seed Table 2's hull (its drag coefficients and trim volume do not enter here).
     fn baseline() -> HullGeometry {
         HullGeometry {
             tank_length: 15.0,
             tank_diameter: 2.2,
+            trim_volume: 0.0,
+            tank_axial_drag: 0.0,
+            tank_cross_drag: 0.0,
             nacelle_length: 4.0,
             nacelle_diameter: 6.0,
+            nacelle_inner_diameter: 4.0,
+            nacelle_axial_drag: 0.0,
+            nacelle_cross_drag: 0.0,
             nacelle_y: 19.1,
             wing_span: 15.0,
             wing_chord: 5.0,
             wing_thickness: 0.6,
+            water_density: 1030.0,
         }
     }
 

@@ -25,7 +25,7 @@
 use super::added_mass::HullGeometry;
 use super::kinematics::BodyMotion;
 use super::wrench::Wrench;
-use crate::physics::constants::{GRAVITY, WATER_DENSITY};
+use crate::physics::constants::GRAVITY;
 use nalgebra::{Rotation3, Vector3};
 use std::f64::consts::PI;
 
@@ -65,95 +65,69 @@ pub struct Hull {
     volume: f64,
     volume_moment: Vector3<f64>,
     reach: f64,
+    water_density: f64,
 }
 
-/// Displaced volume beyond the bare hull's [m³], spread along the tank so that the centre of
-/// buoyancy stays at the origin. CALIBRATED (docs/sources.md §9): the seed gives the masses but
-/// neither the net buoyancy nor any displaced volume beyond Table 2's dimensions, so the net
-/// buoyancy is left for the model to find; with the bare hull of Table 2 the net buoyancy at
-/// 50/50 is +121 kN and the baseline (50/50, 1.6 m/s) hangs at 193 m. The two rotors' full
-/// thrust (2 × 383 kN) needs the cable's top steeper, so 19.6 m³ more (+198 kN, net +319 kN)
-/// puts the baseline at the seed's 75 m, with `model::ROTOR_AXIS_DEPTH` retrimmed for
-/// level pitch. Read it as sealed volume the bare cylinders leave out (fairings, buoyancy foam,
-/// a sealed generator bore: each nacelle's 4 m bore alone would be 50 m³). See
-/// docs/validation.md.
-pub const BUOYANCY_TRIM_VOLUME: f64 = 19.6;
-/// Tank: 15 m long, 2.2 m bore (Table 2).
-const TANK_LENGTH: f64 = 15.0;
-pub const TANK_DIAMETER: f64 = 2.2;
-/// Nacelle (generator): 4 m long, 6 m outer and 4 m inner diameter (Table 2).
-const NACELLE_LENGTH: f64 = 4.0;
-const NACELLE_OUTER: f64 = 6.0;
-const NACELLE_INNER: f64 = 4.0;
-/// Wing: 15 m span each side, 5 m chord, 0.6 m thick (Table 2).
-pub const WING_SPAN: f64 = 15.0;
-pub const WING_CHORD: f64 = 5.0;
-pub const WING_THICKNESS: f64 = 0.6;
 /// Section area of a NACA 4-digit thickness form per unit t·c (see module docs).
 const NACA_AREA_FACTOR: f64 = 0.68505;
-/// Lateral position of the nacelle axes [m] (see module docs).
-pub const NACELLE_Y: f64 = TANK_DIAMETER / 2.0 + WING_SPAN + NACELLE_OUTER / 2.0;
-
-const TANK_CD_AXIAL: f64 = 0.2;
-const TANK_CD_CROSS: f64 = 1.0;
-const NACELLE_CD_AXIAL: f64 = 0.4;
-const NACELLE_CD_CROSS: f64 = 1.0;
 
 /// Strips of one metre or less along each member.
 const STRIP_LENGTH: f64 = 1.0;
 
 impl Hull {
-    pub fn baseline() -> Self {
+    /// The hull of members `g`, with its trim volume spread along the tank so that the centre
+    /// of buoyancy stays at the origin.
+    pub fn new(g: &HullGeometry) -> Self {
         let mut strips = Vec::new();
         let mut ends = Vec::new();
         let x = Vector3::x();
         // Tank, with the calibrated trim volume spread along it.
-        let area = PI * TANK_DIAMETER * TANK_DIAMETER / 4.0;
+        let area = PI * g.tank_diameter * g.tank_diameter / 4.0;
         cylinder_strips(
             &mut strips,
             Vector3::zeros(),
-            TANK_LENGTH,
-            area + BUOYANCY_TRIM_VOLUME / TANK_LENGTH,
-            TANK_DIAMETER,
-            TANK_CD_CROSS,
+            g.tank_length,
+            area + g.trim_volume / g.tank_length,
+            g.tank_diameter,
+            g.tank_cross_drag,
         );
         ends.push(EndFace {
             centre: Vector3::zeros(),
             axis: x,
-            axial_drag_area: TANK_CD_AXIAL * area,
-            height: TANK_DIAMETER,
+            axial_drag_area: g.tank_axial_drag * area,
+            height: g.tank_diameter,
         });
         // Nacelles.
-        let ring = PI * (NACELLE_OUTER.powi(2) - NACELLE_INNER.powi(2)) / 4.0;
+        let ring = PI * (g.nacelle_diameter.powi(2) - g.nacelle_inner_diameter.powi(2)) / 4.0;
         for side in [-1.0, 1.0] {
-            let centre = Vector3::new(0.0, side * NACELLE_Y, 0.0);
+            let centre = Vector3::new(0.0, side * g.nacelle_y, 0.0);
             cylinder_strips(
                 &mut strips,
                 centre,
-                NACELLE_LENGTH,
+                g.nacelle_length,
                 ring,
-                NACELLE_OUTER,
-                NACELLE_CD_CROSS,
+                g.nacelle_diameter,
+                g.nacelle_cross_drag,
             );
             ends.push(EndFace {
                 centre,
                 axis: x,
-                axial_drag_area: NACELLE_CD_AXIAL * PI * NACELLE_OUTER.powi(2) / 4.0,
-                height: NACELLE_OUTER,
+                axial_drag_area: g.nacelle_axial_drag * PI * g.nacelle_diameter.powi(2) / 4.0,
+                height: g.nacelle_diameter,
             });
         }
         // Wing volume, from the tank wall to the nacelle wall on each side.
-        let n = (WING_SPAN / STRIP_LENGTH).ceil() as usize;
-        let dl = WING_SPAN / n as f64;
-        let section = NACA_AREA_FACTOR * WING_THICKNESS * WING_CHORD;
+        let n = (g.wing_span / STRIP_LENGTH).ceil() as usize;
+        let dl = g.wing_span / n as f64;
+        let section = NACA_AREA_FACTOR * g.wing_thickness * g.wing_chord;
         for side in [-1.0, 1.0] {
             for i in 0..n {
-                let y = TANK_DIAMETER / 2.0 + (i as f64 + 0.5) * dl;
+                let y = g.tank_diameter / 2.0 + (i as f64 + 0.5) * dl;
                 strips.push(Strip {
                     centre: Vector3::new(0.0, side * y, 0.0),
                     axis: Vector3::y(),
                     volume: section * dl,
-                    height: WING_THICKNESS,
+                    height: g.wing_thickness,
                     cross_drag_area: 0.0,
                 });
             }
@@ -170,20 +144,7 @@ impl Hull {
             volume,
             volume_moment,
             reach,
-        }
-    }
-
-    /// The dimensions the added mass is computed from.
-    pub fn geometry() -> HullGeometry {
-        HullGeometry {
-            tank_length: TANK_LENGTH,
-            tank_diameter: TANK_DIAMETER,
-            nacelle_length: NACELLE_LENGTH,
-            nacelle_diameter: NACELLE_OUTER,
-            nacelle_y: NACELLE_Y,
-            wing_span: WING_SPAN,
-            wing_chord: WING_CHORD,
-            wing_thickness: WING_THICKNESS,
+            water_density: g.water_density,
         }
     }
 
@@ -196,7 +157,7 @@ impl Hull {
     /// the wrench in the body frame and the magnitude of the buoyant force [N].
     pub fn buoyancy(&self, position: &Vector3<f64>, rot: &Rotation3<f64>) -> (Wrench, f64) {
         let up_in_body = rot.inverse_transform_vector(&-Vector3::z());
-        let weight_of_water = WATER_DENSITY * GRAVITY;
+        let weight_of_water = self.water_density * GRAVITY;
         if position.z > self.reach {
             let total = weight_of_water * self.volume;
             let w = Wrench {
@@ -209,7 +170,7 @@ impl Hull {
         let mut total = 0.0;
         for s in &self.strips {
             let depth = position.z + (rot * s.centre).z;
-            let b = WATER_DENSITY * GRAVITY * s.volume * submerged_fraction(depth, s.height);
+            let b = self.water_density * GRAVITY * s.volume * submerged_fraction(depth, s.height);
             total += b;
             w += Wrench::at(&s.centre, up_in_body * b);
         }
@@ -228,7 +189,7 @@ impl Hull {
 
     /// Quadratic drag of the water flowing past the hull, body frame.
     pub fn drag(&self, motion: &BodyMotion) -> Wrench {
-        let half_rho = 0.5 * WATER_DENSITY;
+        let half_rho = 0.5 * self.water_density;
         let mut w = Wrench::default();
         let crossed = self.strips.iter().filter(|s| s.cross_drag_area > 0.0);
         let mut i = 0;
@@ -313,25 +274,28 @@ mod tests {
         let tank = PI * 1.1 * 1.1 * 15.0;
         let nacelles = 2.0 * PI * (9.0 - 4.0) * 4.0;
         let wing = 30.0 * 0.68505 * 0.6 * 5.0;
-        let total = tank + nacelles + wing + BUOYANCY_TRIM_VOLUME;
-        assert!((Hull::baseline().volume() - total).abs() < 1e-9);
+        let total = tank + nacelles + wing + 19.6;
+        assert!(
+            (Hull::new(&crate::physics::test_fixtures::hull_geometry()).volume() - total).abs()
+                < 1e-9
+        );
     }
 
     #[test]
     fn submerged_centre_of_buoyancy_is_the_origin() {
-        let hull = Hull::baseline();
+        let hull = Hull::new(&crate::physics::test_fixtures::hull_geometry());
         let rot = crate::physics::body::frames::body_to_earth(
             &crate::physics::body::frames::attitude(0.1, 0.2, 0.3),
         );
         let (w, b) = hull.buoyancy(&Vector3::new(0.0, 0.0, 100.0), &rot);
-        assert!((b - WATER_DENSITY * GRAVITY * hull.volume()).abs() < 1e-6);
+        assert!((b - 1030.0 * GRAVITY * hull.volume()).abs() < 1e-6);
         assert!(w.moment.norm() < 1e-6 * b);
     }
 
     #[test]
     fn deep_buoyancy_is_the_strips_sum() {
         // Below `reach` the closed form stands in for the sum over the strips.
-        let hull = Hull::baseline();
+        let hull = Hull::new(&crate::physics::test_fixtures::hull_geometry());
         let rot = crate::physics::body::frames::body_to_earth(
             &crate::physics::body::frames::attitude(0.3, -0.4, 1.0),
         );
@@ -341,7 +305,7 @@ mod tests {
         for st in &hull.strips {
             let depth = position.z + (rot * st.centre).z;
             assert_eq!(submerged_fraction(depth, st.height), 1.0);
-            sum += Wrench::at(&st.centre, up * (WATER_DENSITY * GRAVITY * st.volume));
+            sum += Wrench::at(&st.centre, up * (1030.0 * GRAVITY * st.volume));
         }
         let (w, b) = hull.buoyancy(&position, &rot);
         assert!((w.force - sum.force).norm() < 1e-9 * b);
@@ -355,7 +319,7 @@ mod tests {
     fn cross_flow_drag_on_the_level_hull_by_hand() {
         // Water 1 m/s downward past the level body at rest: the drag pushes the body down
         // with ½ρ·Cd·(projected area)·1², tank 2.2 × 15 and two nacelles 6 × 4 at Cd 1.
-        let hull = Hull::baseline();
+        let hull = Hull::new(&crate::physics::test_fixtures::hull_geometry());
         let rot = crate::physics::body::frames::body_to_earth(
             &crate::physics::body::frames::attitude(0.0, 0.0, 0.0),
         );
@@ -369,7 +333,7 @@ mod tests {
             time: 0.0,
             held_water: None,
         });
-        let expected = 0.5 * WATER_DENSITY * (2.2 * 15.0 + 2.0 * 6.0 * 4.0);
+        let expected = 0.5 * 1030.0 * (2.2 * 15.0 + 2.0 * 6.0 * 4.0);
         assert!((up.force.z - expected).abs() < 1e-6 * expected);
         assert!(up.force.x.abs() < 1e-9 && up.moment.norm() < 1e-6);
     }

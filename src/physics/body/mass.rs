@@ -16,16 +16,6 @@ pub struct DryBody {
     pub inertia: Vector3<f64>,
 }
 
-impl DryBody {
-    pub fn baseline() -> Self {
-        DryBody {
-            mass: 218_680.0,
-            cg: Vector3::new(-0.0023, 0.0, 0.057),
-            inertia: Vector3::new(4.66e7, 1.46e6, 4.72e7),
-        }
-    }
-}
-
 /// Mass properties about the body origin for one ballast state.
 #[derive(Clone, Debug, PartialEq)]
 pub struct MassProperties {
@@ -94,17 +84,28 @@ impl MassProperties {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::physics::constants::WATER_DENSITY;
+    use crate::physics::test_fixtures::WATER_DENSITY;
+
+    fn dry() -> DryBody {
+        DryBody {
+            mass: 218_680.0,
+            cg: Vector3::new(-0.0023, 0.0, 0.057),
+            inertia: Vector3::new(4.66e7, 1.46e6, 4.72e7),
+        }
+    }
+
+    fn tank() -> BallastTank {
+        BallastTank {
+            chamber_volume: 20.0,
+            fore_centre: Vector3::new(4.5, 0.0, 0.0),
+            aft_centre: Vector3::new(-4.5, 0.0, 0.0),
+            water_density: WATER_DENSITY,
+        }
+    }
 
     #[test]
     fn mass_matrix_is_symmetric_positive_definite() {
-        let p = MassProperties::new(
-            &DryBody::baseline(),
-            &BallastTank::baseline(),
-            0.75,
-            0.25,
-            &Matrix6::zeros(),
-        );
+        let p = MassProperties::new(&dry(), &tank(), 0.75, 0.25, &Matrix6::zeros());
         assert!((p.matrix - p.matrix.transpose()).norm() < 1e-9);
         assert!(p.matrix.cholesky().is_some());
         assert!((p.matrix * p.inverse - Matrix6::identity()).norm() < 1e-9);
@@ -112,8 +113,8 @@ mod tests {
 
     #[test]
     fn water_moves_the_cg_towards_the_fuller_chamber() {
-        let dry = DryBody::baseline();
-        let tank = BallastTank::baseline();
+        let dry = dry();
+        let tank = tank();
         let p = MassProperties::new(&dry, &tank, 1.0, 0.0, &Matrix6::zeros());
         // 20 600 kg at x = +4.5 m against 218 680 kg at x = −0.0023 m.
         let water = WATER_DENSITY * 20.0;

@@ -12,7 +12,6 @@
 //! not buoyancy. Neglected: the free surface inside a part-filled chamber (the water is a point
 //! mass at the chamber centre), sloshing, and the momentum of water entering or leaving.
 
-use crate::physics::constants::WATER_DENSITY;
 use nalgebra::Vector3;
 
 #[derive(Clone, Debug, PartialEq)]
@@ -23,17 +22,11 @@ pub struct BallastTank {
     pub fore_centre: Vector3<f64>,
     /// Centre of the aft chamber, body frame [m].
     pub aft_centre: Vector3<f64>,
+    /// Of the water let in [kg/m³].
+    pub water_density: f64,
 }
 
 impl BallastTank {
-    pub fn baseline() -> Self {
-        BallastTank {
-            chamber_volume: 20.0,
-            fore_centre: Vector3::new(4.5, 0.0, 0.0),
-            aft_centre: Vector3::new(-4.5, 0.0, 0.0),
-        }
-    }
-
     /// The fill fraction after pumping for `dt` from `actual` towards `command` at
     /// `pump_rate` [m³/s per chamber]; a rate of zero fills instantly.
     pub fn pump(&self, actual: f64, command: f64, pump_rate: f64, dt: f64) -> f64 {
@@ -46,7 +39,7 @@ impl BallastTank {
 
     /// Water masses [kg] and their positions for fill fractions in [0, 1].
     pub fn water(&self, fill_fore: f64, fill_aft: f64) -> [(f64, Vector3<f64>); 2] {
-        let m = WATER_DENSITY * self.chamber_volume;
+        let m = self.water_density * self.chamber_volume;
         [
             (m * fill_fore, self.fore_centre),
             (m * fill_aft, self.aft_centre),

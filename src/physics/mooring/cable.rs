@@ -35,7 +35,7 @@
 //! - seabed: kBot 3e6 Pa/m and cBot 3e5 Pa·s/m over d·l (MoorDyn defaults, docs/sources.md §6).
 
 use super::catenary::{self, CatenaryLine};
-use crate::physics::constants::{GRAVITY, WATER_DENSITY};
+use crate::physics::constants::GRAVITY;
 use crate::physics::flow::Flow;
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
@@ -57,32 +57,18 @@ pub struct CableProperties {
     pub segment_damping_ratio: f64,
     pub seabed_stiffness: f64,
     pub seabed_damping: f64,
+    /// Of the water around it [kg/m³].
+    pub water_density: f64,
 }
 
 impl CableProperties {
-    pub fn baseline(length: f64) -> Self {
-        CableProperties {
-            length,
-            diameter: 0.16,
-            mass_per_length: 46.0,
-            axial_stiffness: 3.91e8,
-            cd_normal: 1.5,
-            cd_tangential: 0.05,
-            ca_normal: 1.0,
-            ca_tangential: 0.0,
-            segment_damping_ratio: 0.5,
-            seabed_stiffness: 3e6,
-            seabed_damping: 3e5,
-        }
-    }
-
     pub fn area(&self) -> f64 {
         PI * self.diameter * self.diameter / 4.0
     }
 
     /// Weight in water per unit length [N/m].
     pub fn wet_weight(&self) -> f64 {
-        (self.mass_per_length - WATER_DENSITY * self.area()) * GRAVITY
+        (self.mass_per_length - self.water_density * self.area()) * GRAVITY
     }
 }
 
@@ -174,7 +160,7 @@ impl CableParams {
         let ea = props.axial_stiffness;
         let ba = props.segment_damping_ratio * l0 * (ea * mu).sqrt();
         let mass = mu * l0;
-        let displaced = WATER_DENSITY * props.area() * l0;
+        let displaced = props.water_density * props.area() * l0;
         let mass_tangential = mass + props.ca_tangential * displaced;
         // The static relaxation's explicit step. Highest axial mode of a spring chain,
         // ω = 2√(k/m), and its damping ratio: symplectic Euler stays stable for
@@ -354,7 +340,7 @@ impl Cable {
         let along = u.dot(tangent);
         let ut = tangent * along;
         let un = u - ut;
-        let half_rho = 0.5 * WATER_DENSITY;
+        let half_rho = 0.5 * self.p.props.water_density;
         f += un * (half_rho * self.p.props.cd_normal * d * l * un.norm());
         f += ut * (half_rho * self.p.props.cd_tangential * PI * d * l * along.abs());
         f.z -=

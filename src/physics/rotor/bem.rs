@@ -282,23 +282,27 @@ pub fn steady_rotor(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::physics::constants::WATER_DENSITY;
-    use crate::physics::rotor::fau_20m::{blade, FAU_ROTOR, TIP_RADIUS};
+    use crate::physics::test_fixtures::{blade, ROTOR, WATER_DENSITY};
 
-    const G: RotorGeometry = FAU_ROTOR;
+    fn g() -> RotorGeometry {
+        ROTOR
+    }
+    fn rho() -> f64 {
+        WATER_DENSITY
+    }
 
     #[test]
     fn every_element_satisfies_blade_element_and_momentum_together() {
         // At the solution the blade-element thrust of an annulus equals the momentum thrust
         // 4πrρV²a(1 − a)F·dr (for a below Buhl's 0.4), element by element.
         let blade = blade(15).unwrap();
-        let (v, omega) = (1.6, 10.0 * 1.6 / TIP_RADIUS);
+        let (v, omega) = (1.6, 10.0 * 1.6 / g().tip);
         for e in &blade {
-            let s = solve_element(e, &G, v, omega * e.radius, 0.0);
+            let s = solve_element(e, &g(), v, omega * e.radius, 0.0);
             if s.a > 0.0 && s.a < 0.4 {
-                let f = loss(&G, e.radius, s.phi.sin());
-                let element = 0.5 * WATER_DENSITY * s.w2 * e.chord * 3.0 * s.cn;
-                let momentum = 4.0 * PI * e.radius * WATER_DENSITY * v * v * s.a * (1.0 - s.a) * f;
+                let f = loss(&g(), e.radius, s.phi.sin());
+                let element = 0.5 * rho() * s.w2 * e.chord * 3.0 * s.cn;
+                let momentum = 4.0 * PI * e.radius * rho() * v * v * s.a * (1.0 - s.a) * f;
                 assert!(
                     (element - momentum).abs() < 1e-6 * momentum,
                     "r = {}: {element} vs {momentum}",
@@ -311,17 +315,18 @@ mod tests {
     #[test]
     fn warm_start_finds_the_same_root() {
         let blade = blade(15).unwrap();
-        let omega = 10.0 * 1.6 / TIP_RADIUS;
+        let omega = 10.0 * 1.6 / g().tip;
         for e in &blade {
-            let cold = solve_element(e, &G, 1.6, omega * e.radius, 0.0);
+            let cold = solve_element(e, &g(), 1.6, omega * e.radius, 0.0);
             for (v, guess) in [(1.62, cold.phi), (1.6, cold.phi + 0.3), (2.2, 0.01)] {
-                let (warm, slope) = solve_element_near(e, &G, v, omega * e.radius, 0.0, guess, 0.0);
-                let reference = solve_element(e, &G, v, omega * e.radius, 0.0);
+                let (warm, slope) =
+                    solve_element_near(e, &g(), v, omega * e.radius, 0.0, guess, 0.0);
+                let reference = solve_element(e, &g(), v, omega * e.radius, 0.0);
                 assert!((warm.phi - reference.phi).abs() < 1e-9, "r = {}", e.radius);
                 // Warm again, from that root and its slope, after the inflow moved on.
                 let (again, _) =
-                    solve_element_near(e, &G, v + 0.03, omega * e.radius, 0.0, warm.phi, slope);
-                let reference = solve_element(e, &G, v + 0.03, omega * e.radius, 0.0);
+                    solve_element_near(e, &g(), v + 0.03, omega * e.radius, 0.0, warm.phi, slope);
+                let reference = solve_element(e, &g(), v + 0.03, omega * e.radius, 0.0);
                 assert!((again.phi - reference.phi).abs() < 1e-9, "r = {}", e.radius);
             }
         }
@@ -332,8 +337,8 @@ mod tests {
         let blade = blade(15).unwrap();
         let mut best = (0.0, 0.0);
         for tsr in 2..=16 {
-            let omega = tsr as f64 * 1.6 / TIP_RADIUS;
-            let l = steady_rotor(&blade, &G, WATER_DENSITY, 1.6, omega, 0.0);
+            let omega = tsr as f64 * 1.6 / g().tip;
+            let l = steady_rotor(&blade, &g(), rho(), 1.6, omega, 0.0);
             assert!(l.cp < 16.0 / 27.0, "λ {tsr}: Cp {}", l.cp);
             assert!(l.ct < 2.0, "λ {tsr}: Ct {}", l.ct);
             if l.cp > best.0 {

@@ -9,6 +9,32 @@
 
 use crate::physics::polar::Polar;
 
+/// A blade as its tables give it: stations from root to tip, each with its polar.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BladeTable {
+    pub stations: Vec<Station>,
+    pub polars: Vec<Polar>,
+}
+
+impl BladeTable {
+    /// The blade of a station table (`station,radius_m,chord_m,pretwist_deg,thickness_m`) and
+    /// a polar table (`station,alpha_deg,cl,cd`, each station's rows over ±180°). Errors name
+    /// the table ("blade table" or "polar table") and the line.
+    pub fn from_csv(blade: &str, polars_csv: &str) -> Result<Self, String> {
+        let stations = stations(blade)?;
+        let polars = polars(polars_csv, stations.len())?;
+        if stations.len() < 2 || stations.windows(2).any(|w| w[1].radius <= w[0].radius) {
+            return Err("blade table: radii must increase over at least two stations".into());
+        }
+        Ok(BladeTable { stations, polars })
+    }
+
+    /// The blade cut into `count` elements between the hub and tip radii of `g`.
+    pub fn elements(&self, g: &RotorGeometry, count: usize) -> Result<Vec<BladeElement>, String> {
+        elements(&self.stations, &self.polars, g.hub, g.tip, count)
+    }
+}
+
 /// Rotor geometry the element equations need.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RotorGeometry {
@@ -51,6 +77,64 @@ impl BladeElement {
         let (cl, cd, _) = self.polar.coefficients(alpha);
         (cl, cd)
     }
+}
+
+fn data_lines(text: &str) -> impl Iterator<Item = (usize, Vec<&str>)> {
+    text.lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty() && !l.starts_with('#'))
+        .skip(1)
+        .map(|(n, l)| (n + 1, l.split(',').map(str::trim).collect()))
+}
+
+fn number(field: &str, line: usize) -> Result<f64, String> {
+    field
+        .parse::<f64>()
+        .ok()
+        .filter(|v| v.is_finite())
+        .ok_or_else(|| format!("line {line}: {field:?} is not a finite number"))
+}
+
+fn stations(text: &str) -> Result<Vec<Station>, String> {
+    let mut out = Vec::new();
+    for (line, f) in data_lines(text) {
+        if f.len() != 5 {
+            return Err(format!("blade table line {line}: expected 5 fields"));
+        }
+        out.push(Station {
+            radius: number(f[1], line)?,
+            chord: number(f[2], line)?,
+            twist: number(f[3], line)?.to_radians(),
+        });
+    }
+    Ok(out)
+}
+
+/// The stations' polars (no moment column: a rotor's blade moments come from its forces).
+fn polars(text: &str, count: usize) -> Result<Vec<Polar>, String> {
+    let mut columns: Vec<[Vec<f64>; 3]> = (0..count)
+        .map(|_| [Vec::new(), Vec::new(), Vec::new()])
+        .collect();
+    for (line, f) in data_lines(text) {
+        if f.len() != 4 {
+            return Err(format!("polar table line {line}: expected 4 fields"));
+        }
+        let station = number(f[0], line)? as usize;
+        let c = columns
+            .get_mut(station.wrapping_sub(1))
+            .ok_or_else(|| format!("polar table line {line}: no station {station}"))?;
+        for k in 0..3 {
+            c[k].push(number(f[k + 1], line)?);
+        }
+    }
+    columns
+        .into_iter()
+        .enumerate()
+        .map(|(i, [alpha, cl, cd])| {
+            let zeros = vec![0.0; alpha.len()];
+            Polar::from_table(alpha, cl, cd, zeros).map_err(|e| format!("station {}: {e}", i + 1))
+        })
+        .collect()
 }
 
 /// The blade of `stations` (radii increasing) and their `polars`, one each, cut into `count`
@@ -105,4 +189,75 @@ pub fn elements(
             })
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The FAU blade's tables (the seed design's).
+    fn blade_table() -> BladeTable {
+        BladeTable::from_csv(
+            include_str!("../../../data/fau_20m_rotor_blade.csv"),
+            include_str!("../../../data/fau_20m_rotor_polars.csv"),
+        )
+        .unwrap()
+    }
+
+    fn blade(count: usize) -> Result<Vec<BladeElement>, String> {
+        let g = RotorGeometry {
+            blades: 3,
+            hub: 1.5,
+            tip: 10.0,
+        };
+        blade_table().elements(&g, count)
+    }
+
+    #[test]
+    fn shipped_blade_parses_and_interpolates_its_stations() {
+        let elements = blade(15).unwrap();
+        assert_eq!(elements.len(), 15);
+        let total: f64 = elements.iter().map(|e| e.width).sum();
+        assert!((total - 8.5).abs() < 1e-12);
+        // Chord falls from root to tip (station 4: 1.645 m, station 25: 0.246 m).
+        assert!(elements[0].chord > 1.4 && elements[14].chord < 0.3);
+        // Station 13 sits at r = 5.75 m exactly: an element there takes its values.
+        let one = blade(1).unwrap();
+        assert!((one[0].radius - 5.75).abs() < 1e-12);
+        assert!((one[0].chord - 0.58334494).abs() < 1e-9);
+        assert!((one[0].twist - 4.7987218f64.to_radians()).abs() < 1e-12);
+    }
+
+    #[test]
+    fn element_polar_reproduces_its_station_at_table_points() {
+        let one = blade(1).unwrap();
+        let pol = &blade_table().polars;
+        // Station 13 at 4°: the grid point reproduces the station's own interpolation.
+        let (cl, cd) = one[0].coefficients(4f64.to_radians());
+        let (cl13, cd13, _) = pol[12].coefficients(4f64.to_radians());
+        assert!((cl - cl13).abs() < 1e-12 && (cd - cd13).abs() < 1e-12);
+        // Wrapping: 360° further is the same angle.
+        let (cl2, _) = one[0].coefficients(4f64.to_radians() + 2.0 * std::f64::consts::PI);
+        assert!((cl2 - cl).abs() < 1e-12);
+    }
+
+    #[test]
+    fn malformed_tables_are_refused() {
+        let decreasing = stations(
+            "station,radius_m,chord_m,pretwist_deg,thickness_m\n1,2,1,0,0.1\n2,1,1,0,0.1\n",
+        )
+        .unwrap();
+        let pol = polars(
+            "station,alpha_deg,cl,cd\n1,-180,0,1\n1,180,0,1\n2,-180,0,1\n2,180,0,1\n",
+            2,
+        )
+        .unwrap();
+        assert!(elements(&decreasing, &pol, 1.0, 2.0, 5).is_err());
+        assert!(polars(
+            "station,alpha_deg,cl,cd\n1,-180,0,1\n1,0,1,nan\n1,180,0,1\n",
+            1
+        )
+        .is_err());
+        assert!(polars("station,alpha_deg,cl,cd\n1,-90,0,1\n1,180,0,1\n", 1).is_err());
+    }
 }

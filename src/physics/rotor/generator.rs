@@ -5,25 +5,20 @@
 //! its length, together with the spin (see [`Rotor::advance_spin`]). With the generators
 //! external, the torque is an input.
 
-use super::{Rotor, RotorLoads, ROTOR_INERTIA};
-use crate::physics::constants::WATER_DENSITY;
+use super::{Rotor, RotorLoads};
 use std::f64::consts::PI;
 
-/// The FAU torque law's design point and the generator's lag rate (docs/sources.md §4).
-const CP_MAX: f64 = 0.55;
-const TSR_DESIGN: f64 = 10.14;
-pub const GENERATOR_LAG_RATE: f64 = 700.0;
-pub const GENERATOR_EFFICIENCY: f64 = 0.98;
-
-impl RotorLoads {
-    pub fn electrical_power(&self, speed: f64) -> f64 {
-        GENERATOR_EFFICIENCY * self.generator_torque * speed
-    }
+/// K = ½ρπR⁵·Cp,max/λ*³: at λ* the law's torque equals the rotor's at Cp,max.
+#[cfg(any(test, feature = "testing"))]
+pub fn torque_gain(water_density: f64, tip_radius: f64, cp_max: f64, tip_speed_ratio: f64) -> f64 {
+    0.5 * water_density * PI * tip_radius.powi(5) * cp_max / tip_speed_ratio.powi(3)
 }
 
-/// K = ½ρπR⁵·Cp,max/λ*³: at λ* the law's torque equals the rotor's at Cp,max.
-pub fn torque_gain(tip_radius: f64) -> f64 {
-    0.5 * WATER_DENSITY * PI * tip_radius.powi(5) * CP_MAX / TSR_DESIGN.powi(3)
+impl Rotor {
+    /// Electrical power of the generator with the loads `l` at spin `speed` [W].
+    pub fn electrical_power(&self, l: &RotorLoads, speed: f64) -> f64 {
+        self.p.efficiency * l.generator_torque * speed
+    }
 }
 
 impl Rotor {
@@ -40,7 +35,7 @@ impl Rotor {
     /// Advances the spin over `dt` under `hydro_torque` and a generator torque set from outside
     /// (positive braking, in the rotor's own sense), which the generator then reports.
     pub fn advance_spin_driven(&mut self, dt: f64, hydro_torque: f64, generator_torque: f64) {
-        let next = self.x.speed + dt * (hydro_torque - generator_torque) / ROTOR_INERTIA;
+        let next = self.x.speed + dt * (hydro_torque - generator_torque) / self.p.inertia;
         self.x.azimuth = (self.x.azimuth + 0.5 * dt * (self.x.speed + next)).rem_euclid(2.0 * PI);
         self.x.generator_torque = generator_torque;
         self.x.speed = next;
@@ -51,9 +46,9 @@ impl Rotor {
     /// by the factor e = exp(−α·dt); both are taken at the step's end (implicit), so that
     /// ω' = ω + dt/J·(Q − e·τ − (1 − e)·K·ω'|ω'|): a quadratic in ω', stable for any step.
     pub fn advance_spin(&mut self, dt: f64, hydro_torque: f64) {
-        let e = (-GENERATOR_LAG_RATE * dt).exp();
-        let b = self.x.speed + dt * (hydro_torque - e * self.x.generator_torque) / ROTOR_INERTIA;
-        let c = (1.0 - e) * self.p.gain * dt / ROTOR_INERTIA;
+        let e = (-self.p.lag_rate * dt).exp();
+        let b = self.x.speed + dt * (hydro_torque - e * self.x.generator_torque) / self.p.inertia;
+        let c = (1.0 - e) * self.p.gain * dt / self.p.inertia;
         // ω' = b − c·ω'|ω'|, solved for ω' of the sign of b.
         let root = |b: f64| {
             if c == 0.0 {

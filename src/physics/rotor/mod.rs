@@ -18,7 +18,6 @@
 pub mod bem;
 pub mod blade;
 pub mod dynamic_wake;
-pub mod fau_20m;
 pub mod generator;
 #[cfg(test)]
 mod tests;
@@ -26,7 +25,6 @@ mod tests;
 use crate::physics::body::kinematics::BodyMotion;
 use crate::physics::body::rigid_body::Spin;
 use crate::physics::body::wrench::Wrench;
-use crate::physics::constants::WATER_DENSITY;
 use bem::{brent, solve_element, solve_element_near, ElementState};
 use blade::{BladeElement, RotorGeometry};
 use dynamic_wake::WakeElement;
@@ -34,9 +32,6 @@ use nalgebra::{Vector2, Vector3};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::{FRAC_PI_2, PI};
 use std::sync::Arc;
-
-/// Rotor inertia about its shaft [kg m²] (seed Table 1, each).
-pub const ROTOR_INERTIA: f64 = 1.87e5;
 
 /// One rotor with its generator: its constants, its state and its scratch.
 #[derive(Clone, Debug, PartialEq)]
@@ -46,7 +41,8 @@ pub struct Rotor {
     m: RotorScratch,
 }
 
-/// What a rotor is: its blade, where it sits and which way it turns, its generator's gain.
+/// What a rotor is: its blade, where it sits and which way it turns, its inertia, its
+/// generator, and the water it turns in.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RotorParams {
     /// The blade elements, shared by the rotors and the copies of a run.
@@ -56,8 +52,15 @@ pub struct RotorParams {
     pub hub: Vector3<f64>,
     /// +1 spins about +x of the body (counter-clockwise seen from upstream), −1 the other way.
     pub sense: f64,
+    /// About the shaft [kg m²].
+    pub inertia: f64,
     /// Torque-law gain K [N m s²]; zero leaves the rotor free.
     pub gain: f64,
+    /// The generator's efficiency and its torque's lag rate [1/s].
+    pub efficiency: f64,
+    pub lag_rate: f64,
+    /// [kg/m³]
+    pub water_density: f64,
 }
 
 /// What a rotor carries from one step to the next.
@@ -82,6 +85,11 @@ pub struct RotorState {
 
 impl RotorState {
     /// An error unless the state is of a rotor with `n` blade elements in all.
+    /// The number of elements over all blades this state holds.
+    pub fn elements(&self) -> usize {
+        self.wake.len()
+    }
+
     pub fn check_elements(&self, n: usize) -> Result<(), String> {
         if self.wake.len() != n || self.phi.len() != n || self.slope.len() != n {
             return Err(format!(
@@ -219,7 +227,7 @@ impl Rotor {
     pub fn spin(&self) -> Spin {
         Spin {
             axis: Vector3::x() * self.p.sense,
-            inertia: ROTOR_INERTIA,
+            inertia: self.p.inertia,
             speed: self.x.speed * self.p.sense,
         }
     }
@@ -393,7 +401,7 @@ impl Rotor {
             let w2 = vx * vx + vy * vy;
             let speed = w2.sqrt();
             let (sp, cp) = (vx / speed, vy / speed);
-            let q = 0.5 * WATER_DENSITY * w2 * e.chord * e.width;
+            let q = 0.5 * self.p.water_density * w2 * e.chord * e.width;
             let (normal, tangential) = (q * (cl * cp + cd * sp), q * (cl * sp - cd * cp));
             out.wrench += Wrench::at(&f.at, downstream * normal + f.moving * tangential);
             out.thrust += normal;
