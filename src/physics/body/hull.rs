@@ -1,7 +1,8 @@
 //! Hull geometry as strips: hydrostatics (buoyancy of the submerged volume) and strip-theory
 //! drag of the tank and the two nacelles.
 //!
-//! Geometry (seed Table 2, §2.1): the 15 m tank (2.2 m bore) lies along body x with its middle
+//! The members' dimensions and drag coefficients are the design's (`crate::design`); the seed's,
+//! described here, are seed Table 2 and §2.1: the 15 m tank (2.2 m bore) lies along body x with its middle
 //! at the origin; a 15 m wing span runs from each side of the tank to a generator nacelle
 //! (6 m outer, 4 m inner diameter, 4 m long), so the nacelle axes sit at y = ±(1.1 + 15 + 3) =
 //! ±19.1 m. That spacing also reproduces Table 1's roll inertia: two 53 669 kg generators at
@@ -17,6 +18,10 @@
 //! disc and 1.0 in cross flow; nacelle ("main body") Cd 0.4 axial on the 6 m disc (the hub
 //! closes the bore to the flow) and 1.0 in cross flow. The wing's forces belong to the wing
 //! model, not here; only its volume is counted.
+//!
+//! The design's trim volume, sealed volume that the bare cylinders leave out (the seed's is
+//! calibrated: docs/sources.md §9), is spread along the tank, so the centre of buoyancy stays
+//! at the origin.
 //!
 //! Near the surface each strip's buoyancy and drag scale with the submerged fraction of a
 //! circle of the strip's height, taken at the depth of its centre: a sufficient account of a

@@ -1,6 +1,6 @@
 //! The two-chamber variable-buoyancy tank.
 //!
-//! Layout (seed Table 2): the 15 m tank holds a 6 m ballast section, a 3 m electronics section
+//! The chambers' volume and places are the design's; the seed's (Table 2): the 15 m tank holds a 6 m ballast section, a 3 m electronics section
 //! and a second 6 m ballast section, fore to aft; the 40 m³ tank volume is two chambers of
 //! 20 m³ (a 6 m section of the 2.2 m bore holds 22.8 m³ gross). The tank's middle is the body
 //! origin, so the chamber centres sit at x = ±(3/2 + 6/2) = ±4.5 m on the tank axis.

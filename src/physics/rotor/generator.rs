@@ -1,15 +1,16 @@
 //! The generator on each rotor and the rotor's spin (seed eq. 2), after the FAU model's
 //! `controller_v2.m` (docs/sources.md §4): its torque follows the law K·ω·|ω| through a
-//! first-order lag dτ/dt = α(K·ω|ω| − τ), α = 700 1/s, with K = ½ρπR⁵·Cp,max/λ*³ (Cp,max 0.55,
-//! λ* 10.14), efficiency 0.98. The lag (1.4 ms) is integrated exactly over the step, whatever
-//! its length, together with the spin (see [`Rotor::advance_spin`]). With the generators
-//! external, the torque is an input.
+//! first-order lag dτ/dt = α(K·ω|ω| − τ); the design gives K, α and the efficiency (the seed's:
+//! K = ½ρπR⁵·Cp,max/λ*³ with Cp,max 0.55 and λ* 10.14, α = 700 1/s, efficiency 0.98). The lag
+//! (1.4 ms at the seed's α) is integrated exactly over the step, whatever its length, together
+//! with the spin (see [`Rotor::advance_spin`]). With the generators external, the torque is an
+//! input.
 
 use super::{Rotor, RotorLoads};
 use std::f64::consts::PI;
 
 /// K = ½ρπR⁵·Cp,max/λ*³: at λ* the law's torque equals the rotor's at Cp,max.
-#[cfg(any(test, feature = "testing"))]
+#[cfg(test)]
 pub fn torque_gain(water_density: f64, tip_radius: f64, cp_max: f64, tip_speed_ratio: f64) -> f64 {
     0.5 * water_density * PI * tip_radius.powi(5) * cp_max / tip_speed_ratio.powi(3)
 }
@@ -19,9 +20,7 @@ impl Rotor {
     pub fn electrical_power(&self, l: &RotorLoads, speed: f64) -> f64 {
         self.p.efficiency * l.generator_torque * speed
     }
-}
 
-impl Rotor {
     /// The generator's braking torque on the rotor, positive in the rotor's sense [N m].
     pub fn generator_torque(&self) -> f64 {
         self.x.generator_torque
