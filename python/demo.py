@@ -15,6 +15,7 @@ Arguments, which change the default scenario:
 import argparse
 import pathlib
 import re
+import sys
 
 import matplotlib
 
@@ -23,6 +24,7 @@ matplotlib.use("Agg")  # headless: CI and servers have no display
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from fmpy import read_model_description  # noqa: E402
+from fmpy.fmi1 import FMICallException  # noqa: E402
 
 import scenarios  # noqa: E402
 
@@ -65,7 +67,13 @@ def usage_parser():
 
 
 def typed(variable, text):
-    """`text` as a value of `variable`'s type, in its range; ValueError says why not."""
+    """`text` as a value of `variable`'s type, in its range; ValueError says why not. A file name
+    (`design_file`) is made absolute, so that it names the same file whatever directory the FMU
+    runs in."""
+    if variable.type == "String":
+        if variable.name == "design_file" and text and not text.startswith("file:"):
+            return str(pathlib.Path(text).resolve())
+        return text
     if variable.type == "Boolean":
         lowered = text.strip().lower()
         if lowered not in ("true", "false", "1", "0"):
@@ -241,7 +249,11 @@ def main():
     except ValueError as why:
         parser.error(str(why))
 
-    names, rows = scenarios.run(args.fmu, scenario, instance_name="demo")
+    try:
+        names, rows = scenarios.run(args.fmu, scenario, instance_name="demo")
+    except FMICallException as why:
+        # The FMU has logged what it refused and why, above; the call's name is the rest.
+        sys.exit(f"cargo xtask demo: the FMU refused the run ({why}); its message above says why")
     table = np.array(rows)
     result = {name: table[:, k] for k, name in enumerate(names)}
 

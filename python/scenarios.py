@@ -46,6 +46,8 @@ def set_value(slave, variable, value):
         slave.setInteger(ref, [int(value)])
     elif variable.type == "Boolean":
         slave.setBoolean(ref, [bool(value)])
+    elif variable.type == "String":
+        slave.setString(ref, [str(value)])
     else:
         raise ValueError(f"{variable.name}: a {variable.type} cannot be set by a scenario")
 

@@ -42,6 +42,14 @@ def test_arguments_are_typed_and_replace_the_defaults(variables):
     assert s["steps"] == [{"time": 600.0, "set": {"flow_speed": 2.0}}]
 
 
+def test_a_design_file_is_named_absolutely(variables, tmp_path, monkeypatch):
+    monkeypatch.chdir(ROOT)
+    s = demo.scenario_of(["design_file=designs/seed.toml"], variables, 60.0, 0.1)
+    assert s["start"]["design_file"] == str(ROOT / "designs" / "seed.toml")
+    s = demo.scenario_of(["design_file=", "wing_span=20"], variables, 60.0, 0.1)
+    assert s["start"]["design_file"] == "" and s["start"]["wing_span"] == 20.0
+
+
 @pytest.mark.parametrize(
     "argument, words",
     [
@@ -63,6 +71,17 @@ def test_a_bad_argument_gets_the_usage_and_the_reason_not_a_traceback(fmu_path, 
     assert done.returncode == 2
     assert done.stderr.startswith("usage: cargo xtask demo") and words in done.stderr, done.stderr
     assert "Traceback" not in done.stderr
+
+
+def test_a_design_the_fmu_refuses_ends_the_run_with_its_reason(fmu_path):
+    done = subprocess.run(
+        DEMO + ["--fmu", str(fmu_path), "--stop-time", "10", "design_file=/no/such/design.toml"],
+        capture_output=True,
+        text=True,
+    )
+    assert done.returncode == 1 and "Traceback" not in done.stderr, done.stderr
+    assert "the FMU refused the run" in done.stderr
+    assert "design file /no/such/design.toml: No such file" in done.stdout + done.stderr
 
 
 def test_a_short_run_writes_its_csv_plot_and_summary(fmu_path, tmp_path):
