@@ -13,9 +13,9 @@ misses there.
 
 import math
 
-# The FMU's constants: src/physics/constants.rs (density), src/physics/rotor/fau_20m.rs (radius),
-# src/physics/rotor/mod.rs (inertia) and src/physics/rotor/generator.rs (Cp,max and the design
-# ratio of `torque_gain`).
+# The FMU's built-in design, designs/seed.toml: [water] density, [rotor] tip_radius and inertia,
+# and the design point (Cp,max, design ratio) its [generator] gain is computed from. A run with
+# another design file or design parameters needs these changed to match.
 WATER_DENSITY = 1030.0  # kg/m^3
 TIP_RADIUS = 10.0  # m
 ROTOR_INERTIA = 1.87e5  # kg m^2, each rotor
