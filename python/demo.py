@@ -214,8 +214,12 @@ def plot(result, scenario, variables, model_description, path):
 
 
 def shown(value):
-    """A start value as an argument would give it: Booleans as true or false."""
-    return str(value).lower() if isinstance(value, bool) else f"{value:g}"
+    """A start value as an argument would give it: Booleans as true or false, a file by its name."""
+    if isinstance(value, bool):
+        return str(value).lower()
+    if isinstance(value, str):
+        return pathlib.Path(value).name if value else '""'
+    return f"{value:g}"
 
 
 def plot_cable(ax, result):

@@ -73,6 +73,17 @@ def test_a_bad_argument_gets_the_usage_and_the_reason_not_a_traceback(fmu_path, 
     assert "Traceback" not in done.stderr
 
 
+def test_a_run_of_a_design_file_writes_its_summary(fmu_path, tmp_path):
+    done = subprocess.run(
+        DEMO + ["--fmu", str(fmu_path), "--out", str(tmp_path), "--stop-time", "10"]
+        + ["design_file=" + str(ROOT / "designs" / "seed.toml")],
+        capture_output=True,
+        text=True,
+    )
+    assert done.returncode == 0 and "Traceback" not in done.stderr, done.stderr
+    assert "design_file=seed.toml" in done.stdout and (tmp_path / "demo.png").is_file()
+
+
 def test_a_design_the_fmu_refuses_ends_the_run_with_its_reason(fmu_path):
     done = subprocess.run(
         DEMO + ["--fmu", str(fmu_path), "--stop-time", "10", "design_file=/no/such/design.toml"],

@@ -120,23 +120,13 @@ def assert_same(expected, actual, relative, what):
 
 @pytest.fixture
 def scenarios_with_strings(monkeypatch):
-    """scenarios.run, whose setter knows only Real, Integer and Boolean, taught String, so that
-    a scenario's start table can hold design_file, and whose instances log into conftest's LOG;
-    the master loop stays scenarios.py's."""
-    original = scenarios.set_value
-
-    def set_value(slave, variable, value):
-        if variable.type == "String":
-            slave.setString([variable.valueReference], [str(value)])
-        else:
-            original(slave, variable, value)
-
+    """scenarios.run, whose instances log into conftest's LOG; the master loop stays
+    scenarios.py's, which sets design_file as a scenario's String start value."""
     # (FMPy picks the FMI version's functions by the class name's prefix: it must start "FMU2".)
     class FMU2LoggedSlave(FMU2Slave):
         def instantiate(self, visible=False, callbacks=None, loggingOn=False):
             super().instantiate(visible=visible, callbacks=make_callbacks(), loggingOn=loggingOn)
 
-    monkeypatch.setattr(scenarios, "set_value", set_value)
     monkeypatch.setattr(scenarios, "FMU2Slave", FMU2LoggedSlave)
     return scenarios
 
@@ -581,7 +571,9 @@ def test_a_tank_volume_larger_than_the_bore_is_refused(new_slave, vr, log_catego
     # The bore of the seed's tank: pi/4 * 2.2^2 * 15 = 57.02 m3.
     path = write_variant(tmp_path, ('volume = "40 m3"', 'volume = "60 m3"'))
     errors = _assert_refused(new_slave, vr, log_categories, path, f"design file {path}: tank.volume 60 m3")
-    assert any("does not fit in the tank's bore of 57.02 m3" in m for m in errors), errors
+    assert any(
+        "does not fit in the bore of 57.02 m3 that tank.diameter 2.2 m and tank.length 15 m give" in m for m in errors
+    ), errors
 
 
 def test_a_wing_as_thick_as_its_chord_is_refused(new_slave, vr, log_categories, tmp_path):
@@ -599,14 +591,14 @@ def test_a_wing_as_thick_as_its_chord_is_refused(new_slave, vr, log_categories, 
         (
             ('thickness = "0.6 m"', 'thickness = "1.5 m"'),
             {"wing_chord": 1.2},
-            "wing.thickness 1.5 m must be less than wing.chord 1.2 m",
+            "with the parameters wing_chord = 1.2: wing.thickness 1.5 m must be less than wing.chord 1.2 m",
         ),
         # A narrower tank in the file (bore 47.12 m3), a tank_volume parameter (range 1..55 m3)
         # that no longer fits in it.
         (
             ('diameter = "2.2 m"', 'diameter = "2 m"'),
             {"tank_volume": 50.0},
-            "tank.volume 50 m3 does not fit in the tank's bore of 47.12 m3",
+            "with the parameters tank_volume = 50: tank.volume 50 m3 does not fit in the bore of 47.12 m3",
         ),
     ],
     ids=["wing_chord", "tank_volume"],
@@ -619,4 +611,4 @@ def test_a_parameter_that_makes_the_parts_not_fit_is_refused(
     slave = new_slave("fits")
     start(slave, vr, design_file=path)
     # ... and the parameter's is refused when the model is built.
-    _assert_refused(new_slave, vr, log_categories, path, f"the design with its parameters: {expected}", reals=reals)
+    _assert_refused(new_slave, vr, log_categories, path, f"the design file's design \"seed\" {expected}", reals=reals)

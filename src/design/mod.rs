@@ -291,8 +291,8 @@ impl Design {
         let bore = std::f64::consts::PI * t.diameter * t.diameter / 4.0 * t.length;
         if t.volume >= bore {
             return fail(format!(
-                "tank.volume {} m3 does not fit in the tank's bore of {bore:.2} m3",
-                t.volume
+                "tank.volume {} m3 does not fit in the bore of {bore:.2} m3 that tank.diameter {} m and tank.length {} m give",
+                t.volume, t.diameter, t.length
             ));
         }
         if self.wing.thickness >= self.wing.chord {

@@ -5,8 +5,9 @@
 //! it stands, and its start value is the built-in design's own. With a design file, a design
 //! parameter overrides the file's value only where it is set to a value other than its
 //! declared start. So an importer that sets every parameter to its start before initialising
-//! (libcosim, Simulink and OMSimulator do) runs the file as written, as FMPy does when it is
-//! given only the design file. A parameter set to exactly its start cannot override a file: to
+//! (Simulink and OMSimulator are reported to; so does an SSP or libcosim configuration that
+//! lists them all) runs the file as written, as FMPy and libcosimpy do, which set only what
+//! they are given. A parameter set to exactly its start cannot override a file: to
 //! run the seed's value with a file, write it in the file.
 
 use super::interface::{Parameters, DESIGN_PARAMETERS};
@@ -62,9 +63,22 @@ pub fn resolve(
             origin,
         });
     }
-    design
-        .check()
-        .map_err(|why| format!("the design with its parameters: {why}"))?;
+    design.check().map_err(|why| {
+        let set: Vec<String> = values
+            .iter()
+            .filter(|v| v.origin == Origin::Parameter)
+            .map(|v| format!("{} = {}", v.name, v.value))
+            .collect();
+        let of = match file {
+            Some(d) => format!("the design file's design {:?}", d.name),
+            None => "the built-in design".to_string(),
+        };
+        if set.is_empty() {
+            format!("{of}: {why}")
+        } else {
+            format!("{of} with the parameters {}: {why}", set.join(", "))
+        }
+    })?;
     Ok((design, values))
 }
 
@@ -111,6 +125,11 @@ mod tests {
             ..Parameters::default()
         };
         let e = resolve(None, &p).unwrap_err();
-        assert!(e.contains("wing.thickness"), "{e}");
+        assert!(
+            e.starts_with(
+                "the built-in design with the parameters wing_chord = 0.5: wing.thickness"
+            ),
+            "{e}"
+        );
     }
 }

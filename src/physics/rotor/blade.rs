@@ -79,12 +79,45 @@ impl BladeElement {
     }
 }
 
-fn data_lines(text: &str) -> impl Iterator<Item = (usize, Vec<&str>)> {
-    text.lines()
+const BLADE_HEADER: &str = "station,radius_m,chord_m,pretwist_deg,thickness_m";
+const POLAR_HEADER: &str = "station,alpha_deg,cl,cd";
+
+/// The data rows of a table (`#` lines are comments) with their 1-based line numbers, after
+/// its header, which must be `header`: the columns are read by position.
+fn data_lines<'a>(
+    text: &'a str,
+    header: &str,
+    table: &str,
+) -> Result<Vec<(usize, Vec<&'a str>)>, String> {
+    let mut lines = text
+        .lines()
         .enumerate()
-        .filter(|(_, l)| !l.trim().is_empty() && !l.starts_with('#'))
-        .skip(1)
+        .filter(|(_, l)| !l.trim().is_empty() && !l.starts_with('#'));
+    match lines.next() {
+        Some((_, l)) if l.trim() == header => {}
+        Some((n, l)) => {
+            return Err(format!(
+                "{table} line {}: expected the header `{header}`, found `{}`",
+                n + 1,
+                l.trim()
+            ))
+        }
+        None => return Err(format!("{table}: no header `{header}` and no rows")),
+    }
+    Ok(lines
         .map(|(n, l)| (n + 1, l.split(',').map(str::trim).collect()))
+        .collect())
+}
+
+/// A station number of a table: a whole number from 1.
+fn station_number(field: &str, line: usize, table: &str) -> Result<usize, String> {
+    field
+        .parse::<usize>()
+        .ok()
+        .filter(|&k| k >= 1)
+        .ok_or_else(|| {
+            format!("{table} line {line}: station {field:?} is not a whole number from 1")
+        })
 }
 
 fn number(field: &str, line: usize) -> Result<f64, String> {
@@ -97,9 +130,16 @@ fn number(field: &str, line: usize) -> Result<f64, String> {
 
 fn stations(text: &str) -> Result<Vec<Station>, String> {
     let mut out = Vec::new();
-    for (line, f) in data_lines(text) {
+    for (line, f) in data_lines(text, BLADE_HEADER, "blade table")? {
         if f.len() != 5 {
             return Err(format!("blade table line {line}: expected 5 fields"));
+        }
+        let k = station_number(f[0], line, "blade table")?;
+        if k != out.len() + 1 {
+            return Err(format!(
+                "blade table line {line}: station {k} where station {} comes next",
+                out.len() + 1
+            ));
         }
         out.push(Station {
             radius: number(f[1], line)?,
@@ -115,13 +155,13 @@ fn polars(text: &str, count: usize) -> Result<Vec<Polar>, String> {
     let mut columns: Vec<[Vec<f64>; 3]> = (0..count)
         .map(|_| [Vec::new(), Vec::new(), Vec::new()])
         .collect();
-    for (line, f) in data_lines(text) {
+    for (line, f) in data_lines(text, POLAR_HEADER, "polar table")? {
         if f.len() != 4 {
             return Err(format!("polar table line {line}: expected 4 fields"));
         }
-        let station = number(f[0], line)? as usize;
+        let station = station_number(f[0], line, "polar table")?;
         let c = columns
-            .get_mut(station.wrapping_sub(1))
+            .get_mut(station - 1)
             .ok_or_else(|| format!("polar table line {line}: no station {station}"))?;
         for k in 0..3 {
             c[k].push(number(f[k + 1], line)?);
@@ -259,5 +299,23 @@ mod tests {
         )
         .is_err());
         assert!(polars("station,alpha_deg,cl,cd\n1,-90,0,1\n1,180,0,1\n", 1).is_err());
+        // Columns are read by position: a table whose header says otherwise is refused.
+        let swapped = "station,chord_m,radius_m,pretwist_deg,thickness_m\n1,1,2,0,0.1\n";
+        let e = stations(swapped).unwrap_err();
+        assert!(
+            e.starts_with("blade table line 1: expected the header"),
+            "{e}"
+        );
+        let e = polars("station,alpha_deg,cd,cl\n1,-180,1,0\n1,180,1,0\n", 1).unwrap_err();
+        assert!(
+            e.starts_with("polar table line 1: expected the header"),
+            "{e}"
+        );
+        // Station numbers are whole and, in the blade table, in order.
+        let e = polars("station,alpha_deg,cl,cd\n1.5,-180,0,1\n", 1).unwrap_err();
+        assert!(e.contains("station \"1.5\" is not a whole number"), "{e}");
+        let e = stations("station,radius_m,chord_m,pretwist_deg,thickness_m\n2,1,1,0,0.1\n")
+            .unwrap_err();
+        assert!(e.contains("station 2 where station 1 comes next"), "{e}");
     }
 }
