@@ -1,7 +1,10 @@
 """The seed paper's cases (Mokari, VanZwieten, Tang, Sninsky) through the packaged DualRotorOCT FMU
 with FMPy: Table 3 (§3.1), Fig. 3 (§3.2), Fig. 4 (§4, closed loop) and the slides' turbulence and
-shear cases. Writes one CSV per case and the figures into --out, copies the figures to
-docs/figures/ and rewrites the generated blocks of --doc (docs/validation.md).
+shear cases, for the built-in design and, beside it in the tables of Table 3, Fig. 3 and Fig. 4,
+for a second design file (--fit, by default designs/paper_fit.toml, the calibration of
+python/calibrate.py). Writes one CSV per case and the figures into --out (the second design's
+CSVs into --out/<its name>/), copies the figures to docs/figures/ and rewrites the generated
+blocks of --doc (docs/validation.md).
 
 Run by `cargo xtask paper`; by hand:
     .venv/bin/python python/paper.py --fmu target/fmu/DualRotorOCT.fmu --out target/paper \
@@ -14,7 +17,9 @@ worker process.
 """
 
 import argparse
+import contextlib
 import datetime
+import io
 import math
 import multiprocessing
 import os
@@ -42,6 +47,9 @@ BASE_FLOW = 1.6  # m/s
 FLOWS = [1.0, 1.2, 1.4, 1.6, 1.8, 2.0, 2.2]  # m/s: Fig. 3 and Fig. 4
 DEPTH_REF = 75.0  # m: the paper's operating depth and Fig. 4's reference
 TAIL = 600.0  # s: Fig. 4's statistics use t >= STOP_TIME - TAIL (the last 10 minutes)
+# The second design beside the built-in one (--fit), and the groups of cases it runs.
+PAPER_FIT = ROOT / "designs/paper_fit.toml"
+FIT_GROUPS = ("table3", "fig3", "fig4")
 
 # Table 3: (fore, aft) fills in %, and the paper's (depth magnitude m, pitch deg, peak kW, final kW).
 TABLE3 = [
@@ -151,21 +159,21 @@ def _logger(component, instance, status, category, message):
     _LOG.append((label, message.decode("utf-8", "replace")))
 
 
-def simulate(job):
-    """Simulates one case, writes its CSV of every output every SAMPLE seconds and returns
-    (case, samples, the FMU's warnings and errors, seconds)."""
-    case, unzipdir, step, outputs, out_dir = job
-    _LOG.clear()
-    began = time.perf_counter()
-    result = simulate_fmu(
-        unzipdir,
-        stop_time=STOP_TIME,
-        output_interval=step,  # FMPy's communication step in Co-Simulation
-        start_values=case["start"],
-        input=case["input"],
-        output=outputs,
-        logger=_logger,
-    )
+def sample(case, unzipdir, step, outputs, start=None, stop_time=STOP_TIME, logger=None):
+    """Runs one case from its static start to stop_time with the communication step `step`;
+    returns its samples of `outputs` every SAMPLE seconds (a structured array with time).
+    `start` adds start values (e.g. design_file) to the case's own."""
+    # FMPy prints a line for every input the case's table leaves out (they keep their start values).
+    with contextlib.redirect_stdout(io.StringIO()):
+        result = simulate_fmu(
+            unzipdir,
+            stop_time=stop_time,
+            output_interval=step,  # FMPy's communication step in Co-Simulation
+            start_values={**case["start"], **(start or {})},
+            input=case["input"],
+            output=outputs,
+            logger=logger,
+        )
     # Keep the samples on the whole seconds, the last one where a time is recorded twice.
     t = result["time"]
     on_grid = np.flatnonzero(np.abs(t / SAMPLE - np.round(t / SAMPLE)) < 1e-6)
@@ -173,16 +181,27 @@ def simulate(job):
     last = np.r_[seconds[1:] != seconds[:-1], True]
     samples = result[on_grid[last]].copy()
     samples["time"] = seconds[last] * SAMPLE
+    return samples
+
+
+def simulate(job):
+    """Simulates one case of one design, writes its CSV of every output every SAMPLE seconds and
+    returns (design, case, samples, the FMU's warnings and errors, seconds)."""
+    design, case, unzipdir, step, outputs, out_dir = job
+    _LOG.clear()
+    began = time.perf_counter()
+    start = {"design_file": design["file"]} if design["file"] else {}
+    samples = sample(case, unzipdir, step, outputs, start=start, logger=_logger)
     write_csv(str(out_dir / f"{case['name']}.csv"), samples)
     messages = [m for m in _LOG if m[0] != "OK"]
-    return case, samples, messages, time.perf_counter() - began
+    return design, case, samples, messages, time.perf_counter() - began
 
 
 # ------------------------------------------------------------------------------------------------
 # Numbers
 # ------------------------------------------------------------------------------------------------
-# The (group, key) of the cases whose start found no static equilibrium: the FMU warned and started
-# at initial_depth, level, with the cable in its static shape.
+# The (design, group, key) of the cases whose start found no static equilibrium: the FMU warned and
+# started at initial_depth, level, with the cable in its static shape.
 FALLBACK = set()
 FALLBACK_NOTE = (
     "† No static equilibrium for the start inputs: the FMU returned fmi2Warning and started at "
@@ -190,12 +209,12 @@ FALLBACK_NOTE = (
 )
 
 
-def mark(group, key, text):
-    return f"{text} †" if (group, key) in FALLBACK else text
+def mark(design, group, key, text):
+    return f"{text} †" if (design["name"], group, key) in FALLBACK else text
 
 
 def fallback_note(group):
-    return ["", FALLBACK_NOTE] if any(g == group for g, _ in FALLBACK) else []
+    return ["", FALLBACK_NOTE] if any(g == group for _, g, _ in FALLBACK) else []
 
 
 def deg(x):
@@ -229,73 +248,125 @@ def num(x, digits=1):
     return f"{x:.{digits}f}".replace("-", "−")
 
 
-def table3_block(runs):
-    head = (
-        "| fills (fore, aft) | depth [m] | paper | Δ | pitch [°] | paper | Δ "
-        "| peak `power_1` [kW] | paper | Δ | final `power_1` [kW] | paper | Δ "
-        "| final `power` (both) [kW] | beyond 10 % of the paper |"
+def header(*columns):
+    """A table's head and rule: a column is a name or (quantity, [sub-columns]), the quantity
+    named on its first sub-column."""
+    names = []
+    for column in columns:
+        if isinstance(column, str):
+            names.append(column)
+        else:
+            quantity, parts = column
+            names += [f"{quantity} {parts[0]}", *parts[1:]]
+    return ["| " + " | ".join(names) + " |", "|" + "---|" * len(names)]
+
+
+def labels(designs):
+    return [d["label"] for d in designs]
+
+
+def designs_note(designs):
+    """Which design each column is."""
+    return "; ".join(f"*{d['label']}*: {d['about']}" for d in designs) + "."
+
+
+def table3_block(designs):
+    """Table 3 for each of `designs` (each with its runs["table3"]), side by side."""
+    names = labels(designs)
+    lines = header(
+        "fills (fore, aft)",
+        ("depth [m]", ["paper", *names]),
+        ("pitch [°]", ["paper", *names]),
+        ("peak `power_1` [kW]", ["paper", *names]),
+        ("final `power_1` [kW]", ["paper", *names]),
+        ("final `power` (both) [kW]", names),
+        ("beyond 10 % of the paper:", names),
     )
-    lines = [head, "|" + "---|" * 15]
-    for (fore, aft), (p_depth, p_pitch, p_peak, p_final) in TABLE3:
-        r = runs[(fore, aft)]
-        after = window(r, STEP_TIME)
-        values = {
-            "depth": (float(r["depth"][-1]), p_depth),
-            "pitch": (float(deg(r["pitch"][-1])), p_pitch),
-            "peak power": (float(kw(after["power_1"]).max()), p_peak),
-            "final power": (float(kw(r["power_1"][-1])), p_final),
-        }
-        cells = [mark("table3", (fore, aft), f"({fore} %, {aft} %)")]
+    for (fore, aft), paper in TABLE3:
+        columns = {label: [] for label in ("depth", "pitch", "peak power", "final power", "both")}
         flags = []
-        for label, (model, paper) in values.items():
-            digits = 0 if "power" in label else 1
-            cells += [num(model, digits), num(paper, 0), signed(model - paper, digits)]
-            rel = flag(model, paper)
-            if rel is not None:
-                flags.append(f"{label} ({signed(100 * rel, 0)} %)" if math.isfinite(rel) else label)
-        cells.append(num(float(kw(r["power"][-1])), 0))
-        cells.append("exceeds: " + ", ".join(flags) if flags else "")
+        for design in designs:
+            r = design["runs"]["table3"][(fore, aft)]
+            after = window(r, STEP_TIME)
+            values = {
+                "depth": float(r["depth"][-1]),
+                "pitch": float(deg(r["pitch"][-1])),
+                "peak power": float(kw(after["power_1"]).max()),
+                "final power": float(kw(r["power_1"][-1])),
+            }
+            flagged = []
+            for (label, model), p in zip(values.items(), paper):
+                digits = 0 if "power" in label else 1
+                columns[label].append(mark(design, "table3", (fore, aft), num(model, digits)))
+                rel = flag(model, p)
+                if rel is not None:
+                    flagged.append(f"{label} ({signed(100 * rel, 0)} %)" if math.isfinite(rel) else label)
+            columns["both"].append(num(float(kw(r["power"][-1])), 0))
+            flags.append(", ".join(flagged))
+        cells = [f"({fore} %, {aft} %)"]
+        for label, p in zip(("depth", "pitch", "peak power", "final power"), paper):
+            cells += [num(p, 0), *columns[label]]
+        cells += columns["both"] + flags
         lines.append("| " + " | ".join(cells) + " |")
     return [
         f"1.6 m/s, 50/50 static start, fills stepped at {STEP_TIME:g} s (`pump_rate` 0), values at "
         f"{STOP_TIME:g} s; peak = the largest 1 s sample of `power_1` from {STEP_TIME:g} s on. Depth "
-        "positive down (the paper's magnitudes), pitch positive nose up; Δ = model − paper. A row is "
-        "flagged where a difference exceeds 10 % of the paper's value (and the paper's rounding, "
-        "0.5 of its unit, so its 0° pitch at 50/50 is not flagged for hundredths of a degree).",
+        "positive down (the paper's magnitudes), pitch positive nose up. A design's quantity is "
+        "listed as beyond the paper where it differs by more than 10 % of the paper's value (and "
+        "the paper's rounding, 0.5 of its unit, so its 0° pitch at 50/50 is not flagged for "
+        f"hundredths of a degree), with the difference. {designs_note(designs)}",
         "",
         *lines,
         *fallback_note("table3"),
     ]
 
 
-def fig3_block(runs):
-    lines = [
-        "| flow [m/s] | depth [m] | paper | pitch [°] | paper | `power_1` [kW] | paper (per generator) "
-        "| `power` (both) [kW] | Cp | λ |",
-        "|" + "---|" * 10,
-    ]
-    finals = []
-    for flow in FLOWS:
-        r = runs[flow]
-        paper = FIG3_PAPER.get(flow, {})
-        depth, pitch = float(r["depth"][-1]), float(deg(r["pitch"][-1]))
-        finals.append((flow, depth, pitch))
-        lines.append(
-            f"| {mark('fig3', flow, f'{flow:.1f}')} | {num(depth)} | {paper.get('depth', '')} | {num(pitch)} | {paper.get('pitch', '')} "
-            f"| {num(float(kw(r['power_1'][-1])), 0)} | {paper.get('power_1', '')} "
-            f"| {num(float(kw(r['power'][-1])), 0)} | {float(r['cp_1'][-1]):.3f} "
-            f"| {float(r['tip_speed_ratio_1'][-1]):.2f} |"
+def fig3_block(designs):
+    names = labels(designs)
+    lines = header(
+        "flow [m/s]",
+        ("depth [m]", ["paper", *names]),
+        ("pitch [°]", ["paper", *names]),
+        ("`power_1` [kW]", ["paper (per generator)", *names]),
+        ("`power` (both) [kW]", names),
+        ("Cp", names),
+        ("λ", names),
+    )
+    trends = []
+    for design in designs:
+        runs = design["runs"]["fig3"]
+        depths = np.array([float(runs[flow]["depth"][-1]) for flow in FLOWS])
+        pitches = np.array([float(deg(runs[flow]["pitch"][-1])) for flow in FLOWS])
+        trends.append(
+            f"{design['label']}, {trend(depths, 'deeper', 'shallower')} "
+            f"({num(depths[0])} → {num(depths[-1])} m), {trend(pitches, 'more nose-up', 'more nose-down')} "
+            f"({num(pitches[0])}° → {num(pitches[-1])}°)"
         )
-    depths = np.array([d for _, d, _ in finals])
-    pitches = np.array([p for _, _, p in finals])
-    depth_trend = trend(depths, "deeper", "shallower")
-    pitch_trend = trend(pitches, "more nose-up", "more nose-down")
+    for flow in FLOWS:
+        paper = FIG3_PAPER.get(flow, {})
+        rows = [(d, d["runs"]["fig3"][flow]) for d in designs]
+
+        def cells(value, digits):
+            return [mark(d, "fig3", flow, num(value(r), digits)) for d, r in rows]
+
+        line = [
+            f"{flow:.1f}",
+            paper.get("depth", ""),
+            *cells(lambda r: float(r["depth"][-1]), 1),
+            paper.get("pitch", ""),
+            *cells(lambda r: float(deg(r["pitch"][-1])), 1),
+            paper.get("power_1", ""),
+            *cells(lambda r: float(kw(r["power_1"][-1])), 0),
+            *[num(float(kw(r["power"][-1])), 0) for _, r in rows],
+            *[f"{float(r['cp_1'][-1]):.3f}" for _, r in rows],
+            *[f"{float(r['tip_speed_ratio_1'][-1]):.2f}" for _, r in rows],
+        ]
+        lines.append("| " + " | ".join(line) + " |")
     return [
         f"50/50 fills, constant flow from the static start, values at {STOP_TIME:g} s; the paper's "
         "values at 1.6 m/s are Table 3's 50/50 row, those at 1.0 and 2.2 m/s read off Fig. 3. The paper: "
-        "higher speed → shallower and more nose-up. The model, 1.0 → 2.2 m/s: "
-        f"{depth_trend} ({num(depths[0])} → {num(depths[-1])} m), "
-        f"{pitch_trend} ({num(pitches[0])}° → {num(pitches[-1])}°).",
+        "higher speed → shallower and more nose-up. 1.0 → 2.2 m/s: " + "; ".join(trends) + ". "
+        f"{designs_note(designs)}",
         "",
         *lines,
         *fallback_note("fig3"),
@@ -312,38 +383,51 @@ def trend(values, rising, falling):
     return f"{word} overall, not at every step"
 
 
-def closed_loop_block(runs):
-    lines = [
-        "| flow [m/s] | start depth [m] | mean depth [m] | mean \\|depth − 75\\| [m] | max \\|depth − 75\\| [m] "
-        "| mean pitch [°] | mean `power_1` [kW] | mean `power` (both) [kW] | mean fill [%] "
-        "| final `fill_fore_actual` [%] | paper (Fig. 4) |",
-        "|" + "---|" * 11,
-    ]
+def closed_loop_block(designs):
+    names = labels(designs)
+    lines = header(
+        "flow [m/s]",
+        ("start depth [m]", names),
+        ("mean depth [m]", names),
+        ("mean \\|depth − 75\\| [m]", names),
+        ("max \\|depth − 75\\| [m]", names),
+        ("mean pitch [°]", names),
+        ("mean `power_1` [kW]", names),
+        ("mean fill [%]", names),
+        ("final `fill_fore_actual` [%]", names),
+        "paper (Fig. 4)",
+    )
     for flow in FLOWS:
-        r = runs[flow]
-        tail = window(r, STOP_TIME - TAIL)
-        error = np.abs(tail["depth"] - DEPTH_REF)
-        lines.append(
-            f"| {mark('fig4', flow, f'{flow:.1f}')} | {num(float(r['depth'][0]))} | {num(float(tail['depth'].mean()))} "
-            f"| {num(float(error.mean()))} | {num(float(error.max()))} "
-            f"| {num(float(deg(tail['pitch']).mean()))} | {num(float(kw(tail['power_1']).mean()), 0)} "
-            f"| {num(float(kw(tail['power']).mean()), 0)} | {num(100 * float(tail['fill_fore_actual'].mean()), 0)} "
-            f"| {num(100 * float(r['fill_fore_actual'][-1]), 0)} "
-            f"| {FIG4_PAPER[flow]} |"
-        )
+        rows = []
+        for design in designs:
+            r = design["runs"]["fig4"][flow]
+            tail = window(r, STOP_TIME - TAIL)
+            rows.append((design, r, tail, np.abs(tail["depth"] - DEPTH_REF)))
+        line = [f"{flow:.1f}"]
+        line += [mark(d, "fig4", flow, num(float(r["depth"][0]))) for d, r, _, _ in rows]
+        line += [num(float(tail["depth"].mean())) for _, _, tail, _ in rows]
+        line += [num(float(error.mean())) for *_, error in rows]
+        line += [num(float(error.max())) for *_, error in rows]
+        line += [num(float(deg(tail["pitch"]).mean())) for _, _, tail, _ in rows]
+        line += [num(float(kw(tail["power_1"]).mean()), 0) for _, _, tail, _ in rows]
+        line += [num(100 * float(tail["fill_fore_actual"].mean()), 0) for _, _, tail, _ in rows]
+        line += [num(100 * float(r["fill_fore_actual"][-1]), 0) for _, r, _, _ in rows]
+        line.append(FIG4_PAPER[flow])
+        lines.append("| " + " | ".join(line) + " |")
     return [
         f"`depth_control` on, `depth_ref` {DEPTH_REF:g} m, turbulence intensity 10 % (seed 1), "
         "50/50 static start, constant flow, default gains (`kp` 1.5 1/m, `ki` 1e-8 1/(m·s)), "
         f"`pump_rate` 0; statistics over the last {TAIL / 60:g} minutes "
         f"({STOP_TIME - TAIL:g}–{STOP_TIME:g} s), the start depth at t = 0; the fill is the water fill "
-        "of the fore chamber (the controller commands both alike).",
+        f"of the fore chamber (the controller commands both alike). {designs_note(designs)}",
         "",
         *lines,
         *fallback_note("fig4"),
     ]
 
 
-def slides_block(runs):
+def slides_block(design):
+    runs = design["runs"]["slides"]
     lines = [
         "| `current_shear` [1/s] | turbulence intensity | depth mean [m] | depth std [m] | pitch mean [°] "
         "| pitch std [°] | `power` (both) mean [kW] | `power` std [kW] |",
@@ -353,28 +437,33 @@ def slides_block(runs):
         tail = window(runs[(shear, ti)], SLIDES_FROM)
         p, pw = deg(tail["pitch"]), kw(tail["power"])
         lines.append(
-            f"| {mark('slides', (shear, ti), f'{shear:g}')} | {100 * ti:.0f} % | {num(float(tail['depth'].mean()))} | {float(tail['depth'].std()):.2f} "
+            f"| {mark(design, 'slides', (shear, ti), f'{shear:g}')} | {100 * ti:.0f} % | {num(float(tail['depth'].mean()))} | {float(tail['depth'].std()):.2f} "
             f"| {num(float(p.mean()), 2)} | {float(p.std()):.2f} | {num(float(pw.mean()), 0)} | {float(pw.std()):.0f} |"
         )
     return [
         f"Open loop, 50/50 fills, 1.6 m/s (at the shear reference depth, 75 m), turbulence seed 1; "
-        f"mean and standard deviation over {SLIDES_FROM:g}–{STOP_TIME:g} s.",
+        f"mean and standard deviation over {SLIDES_FROM:g}–{STOP_TIME:g} s; the {design['label']} "
+        "design only.",
         "",
         *lines,
         *fallback_note("slides"),
     ]
 
 
-def figures_block(names):
-    captions = {
-        "table3": "Table 3 (§3.1): fills stepped at 2 min, 1.6 m/s",
-        "fig3": "Fig. 3 (§3.2): flow speed sweep, 50/50 fills",
-        "fig4": "Fig. 4 (§4): closed-loop depth control at 75 m, TI 10 %",
-        "slides": "The slides' cases: turbulence and shear, open loop, 50/50, 1.6 m/s",
-    }
+CAPTIONS = {
+    "table3": "Table 3 (§3.1): fills stepped at 2 min, 1.6 m/s",
+    "fig3": "Fig. 3 (§3.2): flow speed sweep, 50/50 fills",
+    "fig4": "Fig. 4 (§4): closed-loop depth control at 75 m, TI 10 %",
+    "slides": "The slides' cases: turbulence and shear, open loop, 50/50, 1.6 m/s",
+}
+
+
+def figures_block(figures):
+    """figures: (file stem, group, design) in order."""
     lines = []
-    for name in names:
-        lines += [f"**{captions[name]}**", "", f"![{captions[name]}](figures/{name}.png)", ""]
+    for stem, group, design in figures:
+        caption = f"{CAPTIONS[group]}; {design['label']}"
+        lines += [f"**{caption}**", "", f"![{caption}](figures/{stem}.png)", ""]
     return lines[:-1]
 
 
@@ -402,7 +491,7 @@ def legend_right(ax, title=None):
     ax.legend(fontsize=8, title=title, title_fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
 
 
-def plot_table3(runs, path):
+def plot_table3(runs, path, label):
     fig, axes = plt.subplots(5, 1, figsize=(10, 12.5), sharex=True)
     for ((fore, aft), _), colour in zip(TABLE3, colours(len(TABLE3))):
         r = runs[(fore, aft)]
@@ -436,10 +525,10 @@ def plot_table3(runs, path):
     for ax in axes[:3]:
         ax.axvline(STEP_TIME / 60, color="0.5", lw=0.8, ls=":")
     legend_right(axes[0], "fills (fore, aft) [%]")
-    finish(fig, axes, "Table 3: open-loop fill steps at 2 min, flow 1.6 m/s", path)
+    finish(fig, axes, f"Table 3: open-loop fill steps at 2 min, flow 1.6 m/s ({label})", path)
 
 
-def plot_fig3(runs, path):
+def plot_fig3(runs, path, label):
     fig, axes = plt.subplots(3, 1, figsize=(10, 8), sharex=True)
     for flow, colour in zip(FLOWS, colours(len(FLOWS))):
         r = runs[flow]
@@ -456,10 +545,10 @@ def plot_fig3(runs, path):
     axes[2].set_ylabel("power_1 [kW]")
     axes[2].set_title("Electrical power of one generator (the paper's power)", fontsize=9)
     legend_right(axes[0], "flow speed")
-    finish(fig, axes, "Fig. 3: constant flow speeds, 50/50 fills, open loop", path)
+    finish(fig, axes, f"Fig. 3: constant flow speeds, 50/50 fills, open loop ({label})", path)
 
 
-def plot_fig4(runs, path):
+def plot_fig4(runs, path, label):
     fig, axes = plt.subplots(4, 1, figsize=(10, 10.5), sharex=True)
     for flow, colour in zip(FLOWS, colours(len(FLOWS))):
         r = runs[flow]
@@ -481,10 +570,10 @@ def plot_fig4(runs, path):
     axes[3].set_ylim(-5, 105)
     axes[3].set_title("Water fill of the chambers (both commanded alike by the controller)", fontsize=9)
     legend_right(axes[0], "flow speed")
-    finish(fig, axes, "Fig. 4: closed-loop depth control, turbulence intensity 10 %", path)
+    finish(fig, axes, f"Fig. 4: closed-loop depth control, turbulence intensity 10 % ({label})", path)
 
 
-def plot_slides(runs, path):
+def plot_slides(runs, path, label):
     fig, axes = plt.subplots(3, 1, figsize=(10, 8), sharex=True)
     styles = {0.0: "-", 0.005: "--"}
     for (shear, ti), colour in zip(SLIDES, colours(len(SLIDES))):
@@ -503,7 +592,7 @@ def plot_slides(runs, path):
     axes[2].set_ylabel("power [kW]")
     axes[2].set_title("Electrical power of both generators together", fontsize=9)
     legend_right(axes[0], "case")
-    finish(fig, axes, "Slides: turbulence and shear, open loop, 50/50, 1.6 m/s", path)
+    finish(fig, axes, f"Slides: turbulence and shear, open loop, 50/50, 1.6 m/s ({label})", path)
 
 
 # ------------------------------------------------------------------------------------------------
@@ -533,8 +622,45 @@ def parse_args():
     parser.add_argument(
         "--figures", type=pathlib.Path, help="where the figures are copied for the doc (default: figures/ beside --doc)"
     )
+    parser.add_argument(
+        "--fit",
+        default=str(PAPER_FIT),
+        help="a second design file whose Table 3, Fig. 3 and Fig. 4 columns stand beside the built-in "
+        "design's (default: %(default)s; 'none': the built-in design alone)",
+    )
     parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="worker processes")
     return parser.parse_args()
+
+
+def designs_to_run(fit):
+    """The built-in design (every group) and, unless fit is 'none', the fit (FIT_GROUPS)."""
+    designs = [
+        dict(
+            name="default",
+            label="default",
+            about="the built-in design (designs/seed.toml)",
+            file="",
+            groups=None,
+        )
+    ]
+    if fit.lower() != "none":
+        path = pathlib.Path(fit).resolve()
+        if not path.is_file():
+            raise SystemExit(f"--fit {fit}: no such design file")
+        try:
+            shown = path.relative_to(ROOT)
+        except ValueError:
+            shown = path
+        designs.append(
+            dict(
+                name=path.stem,
+                label=path.stem.replace("_", " "),
+                about=f"`{shown}`",
+                file=str(path),
+                groups=FIT_GROUPS,
+            )
+        )
+    return designs
 
 
 def main():
@@ -548,50 +674,65 @@ def main():
     step = float(experiment.stepSize) if experiment is not None and experiment.stepSize else 0.1
     if not np.isclose(SAMPLE / step, round(SAMPLE / step)):
         raise SystemExit(f"the communication step {step:g} s does not divide the {SAMPLE:g} s sampling")
-    args.out.mkdir(parents=True, exist_ok=True)
+    designs = designs_to_run(args.fit)
 
     all_cases = cases()
+    jobs = []
+    for design in designs:
+        design["runs"] = {}
+        # The built-in design's CSVs in --out, another's in --out/<its name>/.
+        out_dir = args.out if not design["file"] else args.out / design["name"]
+        out_dir.mkdir(parents=True, exist_ok=True)
+        design["out"] = out_dir
+        for case in all_cases:
+            if design["groups"] is None or case["group"] in design["groups"]:
+                # The worker gets the design's name and file only, not the runs gathered here.
+                jobs.append([{"name": design["name"], "file": design["file"]}, case, None, step, outputs, out_dir])
     unzipdir = tempfile.mkdtemp(prefix="paper_fmu_")
-    runs = {}
+    by_name = {d["name"]: d for d in designs}
     cpu = 0.0
     try:
         extract(str(args.fmu), unzipdir)  # once, for every worker
-        jobs = [(case, unzipdir, step, outputs, args.out) for case in all_cases]
+        for job in jobs:
+            job[2] = unzipdir
         print(
-            f"{len(jobs)} cases of {STOP_TIME:g} s, communication step {step:g} s, "
-            f"{args.jobs} worker processes"
+            f"{len(jobs)} cases of {STOP_TIME:g} s ({', '.join(d['label'] for d in designs)}), "
+            f"communication step {step:g} s, {args.jobs} worker processes"
         )
         with multiprocessing.Pool(processes=args.jobs) as pool:
-            for done, (case, samples, messages, seconds) in enumerate(pool.imap_unordered(simulate, jobs), 1):
-                runs.setdefault(case["group"], {})[case["key"]] = samples
+            for done, (design, case, samples, messages, seconds) in enumerate(
+                pool.imap_unordered(simulate, [tuple(j) for j in jobs]), 1
+            ):
+                design = by_name[design["name"]]
+                design["runs"].setdefault(case["group"], {})[case["key"]] = samples
                 if any("no static equilibrium" in message for _, message in messages):
-                    FALLBACK.add((case["group"], case["key"]))
+                    FALLBACK.add((design["name"], case["group"], case["key"]))
                 cpu += seconds
-                print(f"  [{done:2d}/{len(jobs)}] {case['name']:<28} {seconds:5.1f} s")
+                print(f"  [{done:2d}/{len(jobs)}] {design['name']:<10} {case['name']:<28} {seconds:5.1f} s")
                 for label, message in messages:
                     print(f"      [{label}] {message}")
     finally:
         shutil.rmtree(unzipdir, ignore_errors=True)
 
-    figures = {
-        "table3": plot_table3,
-        "fig3": plot_fig3,
-        "fig4": plot_fig4,
-        "slides": plot_slides,
-    }
-    pngs = []
-    for name, draw in figures.items():
-        path = args.out / f"{name}.png"
-        draw(runs[name], path)
-        pngs.append(path)
-        print(f"wrote {path}")
+    plots = {"table3": plot_table3, "fig3": plot_fig3, "fig4": plot_fig4, "slides": plot_slides}
+    figures, pngs = [], []
+    for group, draw in plots.items():
+        for design in designs:
+            if group not in design["runs"]:
+                continue
+            stem = group if not design["file"] else f"{group}_{design['name']}"
+            path = args.out / f"{stem}.png"
+            draw(design["runs"][group], path, design["label"])
+            figures.append((stem, group, design))
+            pngs.append(path)
+            print(f"wrote {path}")
 
     blocks = {
-        "table3": table3_block(runs["table3"]),
-        "fig3": fig3_block(runs["fig3"]),
-        "closed-loop": closed_loop_block(runs["fig4"]),
-        "slides": slides_block(runs["slides"]),
-        "figures": figures_block(list(figures)),
+        "table3": table3_block(designs),
+        "fig3": fig3_block(designs),
+        "closed-loop": closed_loop_block(designs),
+        "slides": slides_block(designs[0]),
+        "figures": figures_block(figures),
     }
     for name, lines in blocks.items():
         print(f"\n[paper:{name}]")
@@ -609,7 +750,7 @@ def main():
         rewrite_blocks(args.doc, blocks, stamp)
         print(f"\nrewrote the paper:... blocks of {args.doc}; figures copied to {figure_dir}")
 
-    print(f"wrote {len(all_cases)} CSVs to {args.out}")
+    print(f"wrote {len(jobs)} CSVs to {args.out}")
     print(
         f"python/paper.py: wall time {time.perf_counter() - began:.1f} s "
         f"({cpu:.1f} s of simulation over {args.jobs} processes)"

@@ -1,9 +1,11 @@
-//! Project tasks: `cargo xtask fmu | setup | demo | test | stress | bench | paper | sweep | reference`.
+//! Project tasks: `cargo xtask fmu | setup | demo | test | stress | bench | paper | sweep |
+//! calibrate | reference`.
 //!
 //! Everything that a developer or CI runs goes through here, so a fresh machine needs nothing but
 //! `cargo xtask test` (or `cargo xtask demo`).
 
 mod bench;
+mod calibrate;
 mod demo;
 mod fmu;
 mod paper;
@@ -44,7 +46,13 @@ commands:
   sweep   setup + fmu, then python/sweep.py: the Cartesian product of the given values on a
           Dask LocalCluster (--workers N) or a running cluster (--scheduler ADDRESS), into
           target/sweep/ (--out DIR); a rerun skips finished cases. `sweep --help` lists the
-          options, e.g. --speeds 1.0,1.6,2.2 --fills 0.5:0.5,1:1 --seeds 1,2 --set NAME=V1,V2";
+          options, e.g. --speeds 1.0,1.6,2.2 --fills 0.5:0.5,1:1 --seeds 1,2 --set NAME=V1,V2
+  calibrate
+          setup + fmu, then python/calibrate.py: design-file constants fitted to targets on the
+          paper's cases (scipy least_squares, the cases on a Dask LocalCluster, --workers N);
+          by default designs/paper_fit.calibration.toml, which rewrites designs/paper_fit.toml,
+          and the report target/calibrate/report.md. --config FILE, --output FILE; `calibrate
+          --help` says more";
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -58,6 +66,7 @@ fn main() -> ExitCode {
         Some("paper") => paper::run(&args[1..]),
         Some("reference") => reference::run(&args[1..]),
         Some("sweep") => sweep::run(&args[1..]),
+        Some("calibrate") => calibrate::run(&args[1..]),
         Some("-h" | "--help" | "help") => {
             println!("{USAGE}");
             Ok(())
