@@ -491,7 +491,7 @@ def legend_right(ax, title=None):
     ax.legend(fontsize=8, title=title, title_fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
 
 
-def plot_table3(runs, path, label):
+def plot_table3(runs, path, design_label):
     fig, axes = plt.subplots(5, 1, figsize=(10, 12.5), sharex=True)
     for ((fore, aft), _), colour in zip(TABLE3, colours(len(TABLE3))):
         r = runs[(fore, aft)]
@@ -525,10 +525,10 @@ def plot_table3(runs, path, label):
     for ax in axes[:3]:
         ax.axvline(STEP_TIME / 60, color="0.5", lw=0.8, ls=":")
     legend_right(axes[0], "fills (fore, aft) [%]")
-    finish(fig, axes, f"Table 3: open-loop fill steps at 2 min, flow 1.6 m/s ({label})", path)
+    finish(fig, axes, f"Table 3: open-loop fill steps at 2 min, flow 1.6 m/s ({design_label})", path)
 
 
-def plot_fig3(runs, path, label):
+def plot_fig3(runs, path, design_label):
     fig, axes = plt.subplots(3, 1, figsize=(10, 8), sharex=True)
     for flow, colour in zip(FLOWS, colours(len(FLOWS))):
         r = runs[flow]
@@ -545,10 +545,10 @@ def plot_fig3(runs, path, label):
     axes[2].set_ylabel("power_1 [kW]")
     axes[2].set_title("Electrical power of one generator (the paper's power)", fontsize=9)
     legend_right(axes[0], "flow speed")
-    finish(fig, axes, f"Fig. 3: constant flow speeds, 50/50 fills, open loop ({label})", path)
+    finish(fig, axes, f"Fig. 3: constant flow speeds, 50/50 fills, open loop ({design_label})", path)
 
 
-def plot_fig4(runs, path, label):
+def plot_fig4(runs, path, design_label):
     fig, axes = plt.subplots(4, 1, figsize=(10, 10.5), sharex=True)
     for flow, colour in zip(FLOWS, colours(len(FLOWS))):
         r = runs[flow]
@@ -570,10 +570,10 @@ def plot_fig4(runs, path, label):
     axes[3].set_ylim(-5, 105)
     axes[3].set_title("Water fill of the chambers (both commanded alike by the controller)", fontsize=9)
     legend_right(axes[0], "flow speed")
-    finish(fig, axes, f"Fig. 4: closed-loop depth control, turbulence intensity 10 % ({label})", path)
+    finish(fig, axes, f"Fig. 4: closed-loop depth control, turbulence intensity 10 % ({design_label})", path)
 
 
-def plot_slides(runs, path, label):
+def plot_slides(runs, path, design_label):
     fig, axes = plt.subplots(3, 1, figsize=(10, 8), sharex=True)
     styles = {0.0: "-", 0.005: "--"}
     for (shear, ti), colour in zip(SLIDES, colours(len(SLIDES))):
@@ -592,7 +592,7 @@ def plot_slides(runs, path, label):
     axes[2].set_ylabel("power [kW]")
     axes[2].set_title("Electrical power of both generators together", fontsize=9)
     legend_right(axes[0], "case")
-    finish(fig, axes, f"Slides: turbulence and shear, open loop, 50/50, 1.6 m/s ({label})", path)
+    finish(fig, axes, f"Slides: turbulence and shear, open loop, 50/50, 1.6 m/s ({design_label})", path)
 
 
 # ------------------------------------------------------------------------------------------------

@@ -29,7 +29,7 @@ CONFIG = ROOT / "designs" / "paper_fit.calibration.toml"
 STEP = 0.1  # s: the FMU's default experiment step, paper.py's communication step
 G = 9.80665  # m/s2: the model's gravity (src/physics/constants.rs)
 
-# The issue's Table 3 targets, written here rather than read from the calibration's configuration so
+# Table 3's targets of the paper fit, written here rather than read from the calibration's configuration so
 # that loosening the configuration cannot loosen the test: case -> [(output, lower, upper)] at
 # 1200 s, in the FMU's units (depth m, pitch rad, power W).
 TARGETS = {
