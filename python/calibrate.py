@@ -696,10 +696,19 @@ def report_text(config, before, after, x, solution, evaluator, timing, fmu, outp
 
 
 # ------------------------------------------------------------------------------------------------
+class HelpFormatter(argparse.ArgumentDefaultsHelpFormatter):
+    """Shows an option's default unless it has none."""
+
+    def _get_help_string(self, action):
+        return action.help if action.default is None else super()._get_help_string(action)
+
+
 def parse_args(argv):
     parser = argparse.ArgumentParser(
         description=__doc__.split("\n\n")[0].replace("\n", " "),
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+        epilog="The configuration's keys are described at the head of python/calibrate.py; "
+        "designs/paper_fit.calibration.toml is an example.",
+        formatter_class=HelpFormatter,
     )
     parser.add_argument("--fmu", type=pathlib.Path, default=ROOT / "target/fmu/DualRotorOCT.fmu", help="the FMU")
     parser.add_argument("--config", type=pathlib.Path, default=DEFAULT_CONFIG, help="the calibration (TOML)")
