@@ -125,7 +125,8 @@ def scenarios_with_strings(monkeypatch):
     # (FMPy picks the FMI version's functions by the class name's prefix: it must start "FMU2".)
     class FMU2LoggedSlave(FMU2Slave):
         def instantiate(self, visible=False, callbacks=None, loggingOn=False):
-            super().instantiate(visible=visible, callbacks=make_callbacks(), loggingOn=loggingOn)
+            # logEvents, where the design is reported, follows loggingOn.
+            super().instantiate(visible=visible, callbacks=make_callbacks(), loggingOn=True)
 
     monkeypatch.setattr(scenarios, "FMU2Slave", FMU2LoggedSlave)
     return scenarios
@@ -432,6 +433,8 @@ def fmpy_run(unzipdir, outputs, start_values, **kwargs):
         output_interval=STEP,
         output=outputs,
         logger=_capture,
+        # logEvents, where the design is reported, follows loggingOn.
+        debug_logging=True,
         **kwargs,
     )
     rows = [{n: float(row[n]) for n in outputs} for row in result]

@@ -43,8 +43,9 @@ fn c_string(s: &str) -> CString {
 }
 
 impl Logger {
-    /// Status categories are on from the start; the debug category `logCalls` follows
-    /// `logging_on`.
+    /// The status categories (warnings, errors, fatal) are on from the start; `logEvents`, whose
+    /// messages are fmi2OK, and the debug category `logCalls` follow `logging_on`, as the
+    /// Reference FMUs' do: an importer that asks for no logging sees only what went wrong.
     pub fn new(callbacks: CallbackFunctions, instance_name: &str, logging_on: bool) -> Self {
         let mut logger = Logger {
             callbacks,
@@ -55,6 +56,7 @@ impl Logger {
             },
             enabled: [true; LOG_CATEGORIES.len()],
         };
+        logger.set_category(CATEGORY_EVENTS, logging_on);
         logger.set_category(CATEGORY_CALLS, logging_on);
         logger
     }
