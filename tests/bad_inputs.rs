@@ -1100,6 +1100,10 @@ fn fmu_states() {
         let mut short = Forged::new();
         short.values.pop();
         inconsistent.push(("a value short".into(), short.seal(&blob)));
+        // And a design file name no fmi2SetString can give, which fmi2GetString could not hand out.
+        let mut nul = Forged::new();
+        nul.design_file = "seed\0.toml".into();
+        inconsistent.push(("a NUL in design_file".into(), nul.seal(&blob)));
         for (what, forged) in &inconsistent {
             b.case(
                 "inconsistent blob",

@@ -239,8 +239,9 @@ impl Instance {
         for &vr in vrs {
             Self::variable(vr, VarType::String)?;
         }
+        // fmi2SetString cannot pass a NUL; only a forged FMU state could hold one.
         self.design_file_c = CString::new(self.core.design_file.as_str())
-            .expect("a design_file set through fmi2SetString has no NUL");
+            .map_err(|_| "design_file holds a NUL character".to_string())?;
         out.fill(self.design_file_c.as_ptr());
         Ok(Status::Ok)
     }

@@ -231,6 +231,9 @@ impl Snapshot {
     /// instance panic at its next read or step (an index past the values, a step without a
     /// simulation) or accept no call again (Fatal).
     fn check_consistent(&self) -> Result<(), String> {
+        if self.design_file.contains('\0') {
+            return Err("corrupt FMU state payload: design_file holds a NUL character".into());
+        }
         if self.values.slots() != VARIABLES.len() {
             return Err(format!(
                 "FMU state holds {} values, this FMU has {} variables",
