@@ -396,7 +396,7 @@ mod tests {
     fn the_seed_file_is_the_built_in_design() {
         let root = Path::new(env!("CARGO_MANIFEST_DIR"));
         let from_disk = load(&root.join("designs/seed.toml")).unwrap();
-        assert_eq!(from_disk, *Design::seed());
+        assert_eq!(from_disk, Design::seed());
         assert_eq!(variant("same", |t| t).unwrap(), from_disk);
     }
 

@@ -21,7 +21,7 @@ use crate::physics::polar::Polar;
 use crate::physics::rotor::blade::{BladeTable, RotorGeometry};
 use crate::physics::wing::Wing;
 use nalgebra::{Matrix6, Vector3};
-use std::sync::{Arc, OnceLock};
+use std::sync::Arc;
 
 /// The most blades a design's rotor may have.
 pub const MAX_BLADES: usize = 20;
@@ -151,11 +151,11 @@ pub struct CableDesign {
 }
 
 impl Design {
-    /// The built-in design, `designs/seed.toml` with its tables, compiled in and read once.
-    pub fn seed() -> Arc<Design> {
-        static SEED: OnceLock<Arc<Design>> = OnceLock::new();
-        SEED.get_or_init(|| Arc::new(file::seed().expect("designs/seed.toml is a valid design")))
-            .clone()
+    /// The built-in design, `designs/seed.toml` with its tables, compiled in. Read at each
+    /// call (a few milliseconds, as the tables' parse at every start always was): a copy held
+    /// in a static would outlive an importer's dlclose of the FMU as a leak.
+    pub fn seed() -> Design {
+        file::seed().expect("designs/seed.toml is a valid design")
     }
 
     /// Lateral position of the nacelle axes [m]: the tank's radius, a wing span and a
@@ -342,7 +342,7 @@ mod tests {
 
     #[test]
     fn what_follows_from_the_span_follows() {
-        let mut d = (*Design::seed()).clone();
+        let mut d = Design::seed();
         assert_eq!(d.nacelle_y(), 19.1);
         assert_eq!(d.hubs()[0], Vector3::new(3.0, 19.1, 0.57));
         assert_eq!(d.wing_aspect_ratio(), 6.0);

@@ -42,8 +42,10 @@ pub fn resolve(
     file: Option<&Design>,
     parameters: &Parameters,
 ) -> Result<(Design, Vec<DesignValue>), String> {
-    let seed = Design::seed();
-    let mut design = file.unwrap_or(&seed).clone();
+    let mut design = match file {
+        Some(d) => d.clone(),
+        None => Design::seed(),
+    };
     let mut values = Vec::with_capacity(DESIGN_PARAMETERS.len());
     for d in &DESIGN_PARAMETERS {
         let x = (d.get)(parameters);
@@ -94,13 +96,13 @@ mod tests {
             assert_eq!((d.get)(&Parameters::default()), d.start, "{}", d.name);
         }
         let (design, values) = resolve(None, &Parameters::default()).unwrap();
-        assert_eq!(design, *seed);
+        assert_eq!(design, seed);
         assert!(values.iter().all(|v| v.origin == Origin::BuiltIn));
     }
 
     #[test]
     fn a_parameter_overrides_a_file_only_away_from_its_start() {
-        let mut file = (*Design::seed()).clone();
+        let mut file = Design::seed();
         file.wing.span = 20.0;
         file.body.mass = 3.0e5;
         let p = Parameters {
