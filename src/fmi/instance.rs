@@ -8,7 +8,7 @@ use super::state::{Call, State};
 use super::types::Status;
 use super::values::Values;
 use super::variables::{index_of, Causality, VarType, Variability, VariableInfo, VARIABLES};
-use crate::model::{resolve_design, Origin, Simulation};
+use crate::model::{design_values, Origin, Simulation};
 use std::ffi::CString;
 use std::path::PathBuf;
 
@@ -291,8 +291,8 @@ impl Instance {
     /// start had to fall back.
     pub fn exit_initialization_mode(&mut self) -> Result<Status, String> {
         self.prepare()?;
+        self.log_design();
         self.core.state = State::StepComplete;
-        self.log_design()?;
         let depth_control = self
             .core
             .simulation
@@ -314,16 +314,19 @@ impl Instance {
         }
     }
 
-    /// Logs (logEvents) which design the run is of and where each design parameter's value
-    /// came from.
-    fn log_design(&self) -> Result<(), String> {
-        let file = self.core.file_design()?;
-        let (design, values) = resolve_design(file.as_deref(), &self.core.values.parameters()?)?;
-        let source = match &file {
-            None => "the built-in design (resources/designs/seed.toml)".to_string(),
-            Some(_) => format!("design file {:?}", self.core.design_file),
+    /// Logs (logEvents) which design the built simulation is of and where each design
+    /// parameter's value came from.
+    fn log_design(&self) {
+        let Some(sim) = &self.core.simulation else {
+            return;
         };
-        let message = if file.is_none() && values.iter().all(|v| v.origin == Origin::BuiltIn) {
+        let (design, from_file) = (sim.design(), !self.core.design_file.is_empty());
+        let values = design_values(design, sim.parameters(), from_file);
+        let source = match from_file {
+            false => "the built-in design (resources/designs/seed.toml)".to_string(),
+            true => format!("design file {:?}", self.core.design_file),
+        };
+        let message = if !from_file && values.iter().all(|v| v.origin == Origin::BuiltIn) {
             format!(
                 "fmi2ExitInitializationMode: design \"{}\" from {source}, every design parameter at its start value",
                 design.name
@@ -350,7 +353,6 @@ impl Instance {
             )
         };
         self.logger.log(Status::Ok, CATEGORY_EVENTS, &message);
-        Ok(())
     }
 
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<Status, String> {

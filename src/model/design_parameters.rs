@@ -10,7 +10,7 @@
 //! they are given. A parameter set to exactly its start cannot override a file: to
 //! run the seed's value with a file, write it in the file.
 
-use super::interface::{Parameters, DESIGN_PARAMETERS};
+use super::interface::{DesignParameter, Parameters, DESIGN_PARAMETERS};
 use crate::design::Design;
 
 /// Where a design parameter's value came from.
@@ -46,25 +46,12 @@ pub fn resolve(
         Some(d) => d.clone(),
         None => Design::seed(),
     };
-    let mut values = Vec::with_capacity(DESIGN_PARAMETERS.len());
     for d in &DESIGN_PARAMETERS {
-        let x = (d.get)(parameters);
-        let origin = match (x == d.start, file.is_some()) {
-            (false, _) => Origin::Parameter,
-            (true, true) => Origin::File,
-            (true, false) => Origin::BuiltIn,
-        };
-        if origin != Origin::File {
-            (d.set)(&mut design, x);
+        if origin(d, parameters, file.is_some()) != Origin::File {
+            (d.set)(&mut design, (d.get)(parameters));
         }
-        values.push(DesignValue {
-            name: d.name,
-            key: d.key,
-            unit: d.unit,
-            value: (d.of)(&design),
-            origin,
-        });
     }
+    let values = values(&design, parameters, file.is_some());
     design.check().map_err(|why| {
         let set: Vec<String> = values
             .iter()
@@ -82,6 +69,30 @@ pub fn resolve(
         }
     })?;
     Ok((design, values))
+}
+
+/// Where the value of `d` in a run of `parameters` comes from, with a design file or without.
+fn origin(d: &DesignParameter, parameters: &Parameters, from_file: bool) -> Origin {
+    match ((d.get)(parameters) == d.start, from_file) {
+        (false, _) => Origin::Parameter,
+        (true, true) => Origin::File,
+        (true, false) => Origin::BuiltIn,
+    }
+}
+
+/// Each design parameter's value in `design`, the resolved design of a run of `parameters`,
+/// and where it came from.
+pub fn values(design: &Design, parameters: &Parameters, from_file: bool) -> Vec<DesignValue> {
+    DESIGN_PARAMETERS
+        .iter()
+        .map(|d| DesignValue {
+            name: d.name,
+            key: d.key,
+            unit: d.unit,
+            value: (d.of)(design),
+            origin: origin(d, parameters, from_file),
+        })
+        .collect()
 }
 
 #[cfg(test)]

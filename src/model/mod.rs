@@ -33,7 +33,7 @@ mod static_start;
 #[cfg(feature = "testing")]
 mod testing;
 
-pub use design_parameters::{resolve as resolve_design, DesignValue, Origin};
+pub use design_parameters::{values as design_values, DesignValue, Origin};
 pub use interface::{DesignParameter, GeneratorControl, Inputs, Parameters, DESIGN_PARAMETERS};
 pub use outputs::{Outputs, RotorOutputs, CABLE_SHAPE_POINTS};
 pub use state::SimulationState;
