@@ -12,7 +12,7 @@ use std::path::Path;
 use std::sync::Arc;
 
 /// The built-in design's file and its tables, compiled in.
-pub const SEED_FILE: &str = include_str!("../../designs/seed.toml");
+const SEED_FILE: &str = include_str!("../../designs/seed.toml");
 const SEED_TABLES: [(&str, &str); 3] = [
     (
         "../data/wing_polar.csv",

@@ -10,7 +10,7 @@
 mod file;
 pub mod quantity;
 
-pub use file::{load, SEED_FILE};
+pub use file::load;
 
 use crate::physics::body::added_mass::{self, HullGeometry};
 use crate::physics::body::hull::Hull;
