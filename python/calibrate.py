@@ -721,16 +721,10 @@ def parse_args(argv):
 
 
 def connect(workers):
-    from dask.distributed import Client, LocalCluster
+    """A LocalCluster (cluster.py) whose workers preload this module."""
+    import cluster
 
-    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)  # the workers inherit it ignored
-    try:
-        cluster = LocalCluster(
-            n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None, preload=["calibrate"]
-        )
-    finally:
-        signal.signal(signal.SIGINT, previous)
-    return Client(cluster)
+    return cluster.local_client(workers, "calibrate")
 
 
 def main(argv=None):

@@ -23,7 +23,6 @@ import json
 import math
 import os
 import pathlib
-import signal
 import sys
 import time
 import zipfile
@@ -31,10 +30,11 @@ import zipfile
 import pyarrow as pa
 import pyarrow.csv
 import pyarrow.parquet as pq
-from dask.distributed import Client, LocalCluster, as_completed
+from dask.distributed import Client, as_completed
 from fmpy import read_model_description
 from tqdm import tqdm
 
+import cluster
 import sweep_case
 import sweep_plots
 
@@ -289,27 +289,11 @@ def assemble(out, directory, sweep_axes, variables, ids):
 
 
 def connect(args):
-    """A client of the given scheduler, else of a LocalCluster of single-threaded worker processes
-    (the FMU's instance is per process, and one thread per core keeps the cores busy)."""
+    """A client of the given scheduler, else of a LocalCluster (cluster.py) whose workers preload
+    sweep_case."""
     if args.scheduler:
         return Client(args.scheduler)
-    # A Ctrl-C reaches the terminal's whole process group, and only this process is to act on it
-    # (each worker would print a traceback). The worker processes inherit SIGINT ignored from their
-    # start here (so a Ctrl-C while the cluster starts goes unheard: press it again), and
-    # sweep_case's preload hook ignores it again in a worker the nanny restarts.
-    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
-    try:
-        # No dashboard: it needs bokeh, and several sweeps (the tests) must not contend for its port.
-        cluster = LocalCluster(
-            n_workers=args.workers,
-            threads_per_worker=1,
-            processes=True,
-            dashboard_address=None,
-            preload=["sweep_case"],
-        )
-    finally:
-        signal.signal(signal.SIGINT, previous)
-    return Client(cluster)
+    return cluster.local_client(args.workers, "sweep_case")
 
 
 def run(client, fmu_bytes, todo, args, directory, recorded):

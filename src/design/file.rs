@@ -52,7 +52,7 @@ pub fn load(path: &Path) -> Result<Design, String> {
     })
 }
 
-/// Which values a key accepts beyond a finite number.
+/// Which finite numbers a key accepts.
 #[derive(Clone, Copy)]
 enum Bound {
     Any,
@@ -64,17 +64,13 @@ enum Bound {
 
 impl Bound {
     fn check(self, x: f64) -> Result<f64, String> {
-        let ok = match self {
-            Bound::Any => true,
-            Bound::Positive => x > 0.0,
-            Bound::NonNegative => x >= 0.0,
-            Bound::Fraction => x > 0.0 && x <= 1.0,
-        };
-        let what = match self {
-            Bound::Any => "finite",
-            Bound::Positive => "positive",
-            Bound::NonNegative => "zero or more",
-            Bound::Fraction => "in (0, 1]",
+        // TOML writes inf and nan as bare numbers: neither is a constant of a turbine.
+        let (ok, what) = match self {
+            _ if !x.is_finite() => (false, "finite"),
+            Bound::Any => (true, "finite"),
+            Bound::Positive => (x > 0.0, "positive"),
+            Bound::NonNegative => (x >= 0.0, "zero or more"),
+            Bound::Fraction => (x > 0.0 && x <= 1.0, "in (0, 1]"),
         };
         ok.then_some(x)
             .ok_or_else(|| format!("{x} is not physical: it must be {what}"))
@@ -409,7 +405,7 @@ mod tests {
             }
         };
         type Edit = Box<dyn Fn(String) -> String>;
-        let cases: [(&str, Edit, &str); 10] = [
+        let cases: [(&str, Edit, &str); 11] = [
             (
                 "unknown",
                 Box::new(swap("span = \"15 m\"", "span = \"15 m\"\nspna = \"15 m\"")),
@@ -447,6 +443,11 @@ mod tests {
                 "negative",
                 Box::new(swap("mass = \"218680 kg\"", "mass = \"-218680 kg\"")),
                 "body.mass: -218680 is not physical: it must be positive",
+            ),
+            (
+                "infinite",
+                Box::new(swap("end_plate_factor = 1.0", "end_plate_factor = inf")),
+                "wing.end_plate_factor: inf is not physical: it must be finite",
             ),
             (
                 "fraction",

@@ -274,42 +274,41 @@ impl Design {
 
     /// What no single key's range can say: the parts fit together.
     pub fn check(&self) -> Result<(), String> {
-        let fail = |what: String| Err(what);
         let (t, n, r) = (&self.tank, &self.nacelle, &self.rotor);
         if n.inner_diameter >= n.outer_diameter {
-            return fail(format!(
+            return Err(format!(
                 "nacelle.inner_diameter {} m must be less than nacelle.outer_diameter {} m",
                 n.inner_diameter, n.outer_diameter
             ));
         }
         if t.chamber_offset >= t.length / 2.0 {
-            return fail(format!(
+            return Err(format!(
                 "tank.chamber_offset {} m puts the chambers outside the {} m tank",
                 t.chamber_offset, t.length
             ));
         }
         let bore = std::f64::consts::PI * t.diameter * t.diameter / 4.0 * t.length;
         if t.volume >= bore {
-            return fail(format!(
+            return Err(format!(
                 "tank.volume {} m3 does not fit in the bore of {bore:.2} m3 that tank.diameter {} m and tank.length {} m give",
                 t.volume, t.diameter, t.length
             ));
         }
         if self.wing.thickness >= self.wing.chord {
-            return fail(format!(
+            return Err(format!(
                 "wing.thickness {} m must be less than wing.chord {} m",
                 self.wing.thickness, self.wing.chord
             ));
         }
         if r.hub_radius >= r.tip_radius {
-            return fail(format!(
+            return Err(format!(
                 "rotor.hub_radius {} m must be less than rotor.tip_radius {} m",
                 r.hub_radius, r.tip_radius
             ));
         }
-        // The blades must clear the wing and the tank beside the nacelle they sit on.
-        if r.tip_radius >= self.wing.span + n.outer_diameter / 2.0 + t.diameter / 2.0 {
-            return fail(format!(
+        // The blades must not reach the body's centre line from the nacelle they sit on.
+        if r.tip_radius >= self.nacelle_y() {
+            return Err(format!(
                 "rotor.tip_radius {} m reaches past the body's centre line from the nacelle at {} m",
                 r.tip_radius,
                 self.nacelle_y()

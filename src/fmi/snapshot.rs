@@ -69,26 +69,31 @@ impl Core {
     /// The design `design_file` names, none for the built-in design: the one read before if
     /// the name is the same, else read now.
     pub fn file_design(&self) -> Result<Option<Arc<Design>>, String> {
-        if self.design_file.is_empty() {
-            return Ok(None);
-        }
-        if let Some((name, d)) = &self.design {
-            if *name == self.design_file {
-                return Ok(Some(d.clone()));
-            }
-        }
-        let path = if self.design_file.starts_with("file:") {
-            super::uri::resource_path(&self.design_file).ok_or_else(|| {
-                format!(
-                    "design_file {:?} is not a file URI this FMU can read",
-                    self.design_file
-                )
-            })?
-        } else {
-            std::path::PathBuf::from(&self.design_file)
-        };
-        Ok(Some(Arc::new(design::load(&path)?)))
+        design_named(&self.design_file, &self.design)
     }
+}
+
+/// The design of the file `name` (a path or a file: URI), none for "" (the built-in design):
+/// `read` if it was read under that name, else read now.
+fn design_named(
+    name: &str,
+    read: &Option<(String, Arc<Design>)>,
+) -> Result<Option<Arc<Design>>, String> {
+    if name.is_empty() {
+        return Ok(None);
+    }
+    if let Some((read_as, d)) = read {
+        if read_as == name {
+            return Ok(Some(d.clone()));
+        }
+    }
+    let path = if name.starts_with("file:") {
+        super::uri::resource_path(name)
+            .ok_or_else(|| format!("design_file {name:?} is not a file URI this FMU can read"))?
+    } else {
+        std::path::PathBuf::from(name)
+    };
+    Ok(Some(Arc::new(design::load(&path)?)))
 }
 
 /// An FMU state, as fmi2GetFMUstate hands it to the importer and the blob holds it: a Core
@@ -128,13 +133,7 @@ impl Snapshot {
     /// not changed. The design file is read again unless `current` read the same one.
     pub fn restore(&self, current: &Core) -> Result<Core, String> {
         let same_file = self.design_file == current.design_file;
-        let mut core = Core {
-            design_file: self.design_file.clone(),
-            design: current.design.clone(),
-            ..Core::new()
-        };
-        let file = core.file_design()?;
-        core.design = file.clone().map(|d| (self.design_file.clone(), d));
+        let file = design_named(&self.design_file, &current.design)?;
         let simulation = match &self.simulation {
             None => None,
             Some(x) => {
@@ -153,8 +152,8 @@ impl Snapshot {
         Ok(Core {
             state: self.state,
             values: self.values.clone(),
-            design_file: core.design_file,
-            design: core.design,
+            design_file: self.design_file.clone(),
+            design: file.map(|d| (self.design_file.clone(), d)),
             start_time: self.start_time,
             stop_time: self.stop_time,
             dirty: simulation.is_none(),
