@@ -51,8 +51,13 @@ fn turbulent() -> Flow {
         x0: BODY.x,
         centre_depth: BODY.z + Design::seed().hubs()[0].z,
         direction: 0.0,
+        record: 3600.0,
+        hub_offset: Design::seed().hubs()[0].y,
+        rotor_radius: Design::seed().rotor.tip_radius,
     })
     .unwrap();
+    let hubs = Design::seed().hubs();
+    flow.follow(&(BODY + 0.5 * (hubs[0] + hubs[1])));
     flow
 }
 

@@ -20,7 +20,7 @@ const MAGIC: &[u8; 8] = b"DROCTFMU";
 /// profile file's name and the turbulence field's direction; 5 added the design file's name to
 /// 4, which holds each part's state and none of their constants, which the parameters and the
 /// files rebuild (3 held the whole simulation).
-const FORMAT_VERSION: u32 = 7;
+const FORMAT_VERSION: u32 = 8;
 const DIGEST: usize = 32;
 /// No honest payload comes near this; a larger length field is corrupt.
 const MAX_PAYLOAD: u64 = 1 << 30;

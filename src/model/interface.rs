@@ -68,6 +68,13 @@ pub fn validate(p: &Parameters, inputs: &Inputs, design: &Design) -> Result<(), 
             p.rotor_sense_1, p.rotor_sense_2
         ));
     }
+    let steps = p.turbulence_record / crate::physics::flow::turbulence::DT;
+    if steps != steps.round() {
+        return Err(format!(
+            "turbulence_record {} s must be a whole number of the field's 0.25 s steps",
+            p.turbulence_record
+        ));
+    }
     if p.initial_depth >= p.seabed_depth {
         return Err(format!(
             "initial_depth {} m must be above the seabed at {} m",

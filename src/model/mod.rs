@@ -346,6 +346,19 @@ impl Simulation {
             })?;
         }
         let still = sim.start_turbulence()?;
+        let turbulent_start = if sim.flow.turbulence().is_none() {
+            None
+        } else if !internal {
+            let body = sim.body();
+            sim.balance_rotors(&body);
+            None
+        } else {
+            sim.settle_in_turbulence(at_equilibrium && warning.is_none())
+        };
+        let warning = match (warning, turbulent_start) {
+            (Some(a), Some(b)) => Some(format!("{a}; {b}")),
+            (a, b) => a.or(b),
+        };
         sim.start_waves()?;
         sim.start_controller();
         sim.fill_instantly();
@@ -376,7 +389,7 @@ impl Simulation {
             #[cfg(feature = "testing")]
             options: Options::ALL,
         };
-        Simulation {
+        let mut sim = Simulation {
             p: Arc::new(constants),
             inputs,
             flow,
@@ -385,7 +398,9 @@ impl Simulation {
             controller,
             x: state,
             m,
-        }
+        };
+        sim.follow_body();
+        sim
     }
 
     /// The controller takes over from the start fills: its integral starts where, at the
@@ -433,9 +448,27 @@ impl Simulation {
             x0: b.position.x * direction.cos() + b.position.y * direction.sin(),
             centre_depth,
             direction,
+            record: p.turbulence_record,
+            hub_offset: self.p.hubs[0].y.abs(),
+            rotor_radius: self.p.design.rotor.tip_radius,
         };
         self.flow.set_turbulence(spec)?;
+        self.follow_body();
         Ok(None)
+    }
+
+    /// The start in the turbulent flow the turbine meets at t = 0: the static solve of the mean
+    /// current again (over the same unknowns, `full` or x alone), now in the frozen field at
+    /// the start, with the rotors balanced in it, so that the run starts without the jump of
+    /// a turbine balanced for water it does not meet. If it finds no balance, the mean
+    /// current's start stays and the reason comes back as a warning.
+    fn settle_in_turbulence(&mut self, full: bool) -> Option<String> {
+        let before = self.clone();
+        let why = static_start::settle(self, full).err()?;
+        *self = before;
+        Some(format!(
+            "no static balance in the turbulent flow at t = 0 was found ({why}): the run starts from the mean current's, and its first seconds show the turbine meeting the turbulence"
+        ))
     }
 
     /// The waves join after the static start too, which balances the mean current, not the
@@ -466,6 +499,14 @@ impl Simulation {
     fn set_body(&mut self, body: &BodyState) {
         self.x.body = body.to_vector();
         self.m.rotor_loads_now = None;
+        self.follow_body();
+    }
+
+    /// The turbulence's fast part is centred on the hubs' midpoint where the body is now.
+    fn follow_body(&mut self) {
+        let b = BodyState::from_vector(&self.x.body);
+        let midpoint = 0.5 * (self.p.hubs[0] + self.p.hubs[1]);
+        self.flow.follow(&(b.position + b.attitude * midpoint));
     }
 
     pub fn parameters(&self) -> &Parameters {
@@ -612,6 +653,7 @@ impl Simulation {
             );
             rigid_body::normalise_attitude(&mut x);
             self.x.body = x;
+            self.follow_body();
             if rotors_on {
                 let external = self.p.parameters.generator_control == GeneratorControl::External;
                 for ((r, q), g) in self

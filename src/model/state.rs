@@ -122,6 +122,7 @@ impl Simulation {
         self.controller.x = state.controller;
         self.inputs = inputs;
         self.x = state.assembly;
+        self.follow_body();
         Ok(())
     }
 }

@@ -2,12 +2,9 @@
 //! `examples/turbulence_stats.rs` check it against the spectrum and the Veers coherence it was
 //! built for.
 
-use super::turbulence::{TurbulenceField, COHERENCE_DECAY, NY, NZ, PERIOD, SAMPLES, SPACING};
+use super::turbulence::{Part, TurbulenceField, COHERENCE_DECAY};
 use rustfft::num_complex::Complex;
 use rustfft::{FftDirection, FftPlannerScalar};
-
-/// Lines k = 1 … LINES − 1 carry the field (below F_HI).
-const LINES: usize = SAMPLES / 2;
 
 /// Forward DFT of a stored series: bins k = 0 … N − 1 (the series is periodic, so the record's
 /// lines are exactly the generated ones).
@@ -19,16 +16,17 @@ pub fn spectrum(x: &[f32]) -> Vec<Complex<f64>> {
 }
 
 /// Least-squares slope of log(band-mean periodogram) against log f over 0.01–0.5 Hz, in bands
-/// of a tenth of a decade.
-pub fn spectral_slope(x: &[f32]) -> f64 {
+/// of a tenth of a decade, of a series over the record `period` [s].
+pub fn spectral_slope(x: &[f32], period: f64) -> f64 {
     let spec = spectrum(x);
+    let lines = x.len() / 2;
     let mut pts = Vec::new();
     let mut lo = 0.01f64;
     while lo < 0.5 - 1e-9 {
         let hi = (lo * 10f64.powf(0.1)).min(0.5);
         let (mut p, mut lf, mut n) = (0.0, 0.0, 0.0);
-        for (k, z) in spec.iter().enumerate().take(LINES).skip(1) {
-            let f = k as f64 / PERIOD;
+        for (k, z) in spec.iter().enumerate().take(lines).skip(1) {
+            let f = k as f64 / period;
             if f >= lo && f < hi {
                 p += z.norm_sqr();
                 lf += f.ln();
@@ -47,20 +45,30 @@ pub fn spectral_slope(x: &[f32]) -> f64 {
 }
 
 /// Pooled band coherence Re(ΣXjXk*)/√(Σ|Xj|²Σ|Xk|²) of all node pairs (iy, iz)–(iy + dy,
-/// iz + dz) and all components over lo ≤ f < hi, and the spectrum-weighted Veers value
-/// exp(−27 r f/U_ref) over the same band.
-pub fn coherence(fld: &TurbulenceField, dy: usize, dz: usize, lo: f64, hi: f64) -> (f64, f64) {
+/// iz + dz) of one grid and all components over lo ≤ f < hi, and the spectrum-weighted Veers
+/// value exp(−27 r f/U_ref) over the same band.
+pub fn coherence(
+    fld: &TurbulenceField,
+    part: Part,
+    dy: usize,
+    dz: usize,
+    lo: f64,
+    hi: f64,
+) -> (f64, f64) {
+    let (ny, nz, spacing, samples, _) = fld.layout(part);
+    let period = fld.spec().record;
+    let lines = samples / 2;
     let band = |k: usize| {
-        let f = k as f64 / PERIOD;
+        let f = k as f64 / period;
         f >= lo && f < hi
     };
     let (mut cross, mut pj, mut pk) = (0.0, 0.0, 0.0);
-    for iz in 0..NZ - dz {
-        for iy in 0..NY - dy {
+    for iz in 0..nz - dz {
+        for iy in 0..ny - dy {
             for c in 0..3 {
-                let a = spectrum(fld.node_series(iy, iz, c));
-                let b = spectrum(fld.node_series(iy + dy, iz + dz, c));
-                for k in (1..LINES).filter(|&k| band(k)) {
+                let a = spectrum(&fld.node_series(part, iy, iz, c));
+                let b = spectrum(&fld.node_series(part, iy + dy, iz + dz, c));
+                for k in (1..lines).filter(|&k| band(k)) {
                     cross += (a[k] * b[k].conj()).re;
                     pj += a[k].norm_sqr();
                     pk += b[k].norm_sqr();
@@ -68,11 +76,11 @@ pub fn coherence(fld: &TurbulenceField, dy: usize, dz: usize, lo: f64, hi: f64) 
             }
         }
     }
-    let r = SPACING * ((dy * dy + dz * dz) as f64).sqrt();
+    let r = spacing * ((dy * dy + dz * dz) as f64).sqrt();
     let u = fld.spec().mean_speed;
     let (mut num, mut den) = (0.0, 0.0);
-    for k in (1..LINES).filter(|&k| band(k)) {
-        let f = k as f64 / PERIOD;
+    for k in (1..lines).filter(|&k| band(k)) {
+        let f = k as f64 / period;
         let s = f.powf(-5.0 / 3.0);
         num += s * (-COHERENCE_DECAY * r * f / u).exp();
         den += s;
@@ -86,29 +94,34 @@ pub fn coherence(fld: &TurbulenceField, dy: usize, dz: usize, lo: f64, hi: f64) 
 mod tests {
     use super::*;
     use crate::physics::flow::turbulence::tests::field;
-    use crate::physics::flow::turbulence::NZ;
 
     #[test]
     fn spectrum_slope() {
         let fld = field();
-        for (iy, iz, c) in [(4, 2, 0), (7, 3, 0), (2, 1, 2)] {
-            let s = spectral_slope(fld.node_series(iy, iz, c));
-            println!("slope at ({iy},{iz}) component {c}: {s:.4}");
+        for (iy, iz, c) in [(8, 3, 0), (13, 3, 0), (2, 1, 2)] {
+            let s = spectral_slope(&fld.node_series(Part::Fine, iy, iz, c), 3600.0);
+            println!("slope at fine ({iy},{iz}) component {c}: {s:.4}");
             assert!((s + 5.0 / 3.0).abs() < 0.1, "slope {s}");
         }
     }
 
     #[test]
-    fn coherence_matches_veers() {
+    fn coherence_matches_veers_on_both_grids() {
         let fld = field();
-        for (dy, dz) in [(1, 0), (2, 0), (0, 1)] {
-            for (lo, hi) in [(0.002, 0.004), (0.005, 0.01), (0.01, 0.02)] {
-                let (est, veers) = coherence(fld, dy, dz, lo, hi);
-                println!(
-                    "r = {} m, {lo}–{hi} Hz: estimate {est:.3}, Veers {veers:.3}",
-                    SPACING * ((dy * dy + dz * dz) as f64).sqrt()
-                );
-                assert!((est - veers).abs() < 0.08, "{est} vs {veers}");
+        for (part, bands) in [
+            (Part::Coarse, [(0.0, 0.001), (0.001, 0.002), (0.002, 0.004)]),
+            (Part::Fine, [(0.004, 0.01), (0.01, 0.02), (0.02, 0.05)]),
+        ] {
+            let (_, _, spacing, _, _) = fld.layout(part);
+            for (dy, dz) in [(1, 0), (2, 0), (0, 1), (1, 1)] {
+                for (lo, hi) in bands {
+                    let (est, veers) = coherence(fld, part, dy, dz, lo, hi);
+                    println!(
+                        "{part:?}, r = {:.2} m, {lo}–{hi} Hz: estimate {est:.3}, Veers {veers:.3}",
+                        spacing * ((dy * dy + dz * dz) as f64).sqrt()
+                    );
+                    assert!((est - veers).abs() < 0.08, "{est} vs {veers}");
+                }
             }
         }
     }
@@ -116,13 +129,14 @@ mod tests {
     #[test]
     fn components_are_independent() {
         // Same node, u against w: the line-by-line cosine of the phase difference, averaged
-        // over the lines of 0.02–0.5 Hz and all nodes, ≈ 0 (±0.004 for independent phases).
+        // over the lines of 0.02–0.5 Hz and all fine nodes, ≈ 0 (±0.003 for independent phases).
         let fld = field();
+        let (ny, nz, _, _, _) = fld.layout(Part::Fine);
         let (mut sum, mut n) = (0.0, 0.0);
-        for iz in 0..NZ {
-            for iy in 0..NY {
-                let a = spectrum(fld.node_series(iy, iz, 0));
-                let b = spectrum(fld.node_series(iy, iz, 2));
+        for iz in 0..nz {
+            for iy in 0..ny {
+                let a = spectrum(&fld.node_series(Part::Fine, iy, iz, 0));
+                let b = spectrum(&fld.node_series(Part::Fine, iy, iz, 2));
                 for k in 72..1800 {
                     sum += (a[k] * b[k].conj()).re / (a[k].norm() * b[k].norm());
                     n += 1.0;

@@ -9,10 +9,11 @@
 //! profile's speed at d and t, and d_ref the shear's reference depth. A profile's vertical
 //! component is kept as it is.
 //!
-//! **Turbulence** (`turbulence.rs`) is a frozen field carried along the direction of the mean
+//! **Turbulence** (`turbulence/`) is a frozen field carried along the direction of the mean
 //! current at the start, [`TurbulenceSpec::direction`]: a point is sampled at its coordinates
 //! in that frame and the fluctuation, in units of the mean speed, turned back to the earth frame
-//! and scaled by the local mean speed.
+//! and scaled by the local mean speed. Its fast part follows the rotors: the simulation tells
+//! the flow where the hubs' midpoint is ([`Flow::follow`]) after each sub-step.
 //!
 //! **Waves** (`waves.rs`) add their orbital velocity and, for the members that feel it, their
 //! local acceleration; the mean current and the frozen turbulence contribute no local
@@ -47,6 +48,8 @@ pub struct Flow {
     /// is carried along as (cos, sin).
     turbulence: Option<Arc<TurbulenceField>>,
     turbulence_axis: Vector2<f64>,
+    /// Where the field's fast part is centred: the hubs' midpoint in the field's frame (y, z).
+    turbulence_centre: Vector2<f64>,
     /// The sea, if any, shared by the copies of one run.
     waves: Option<Arc<Waves>>,
 }
@@ -70,6 +73,7 @@ impl Flow {
             profile: None,
             turbulence: None,
             turbulence_axis: Vector2::x(),
+            turbulence_centre: Vector2::zeros(),
             waves: None,
         }
     }
@@ -95,11 +99,18 @@ impl Flow {
         self.profile.as_deref()
     }
 
-    /// Adds the turbulence field of `spec` (generated here, 60–90 ms for the default grid).
+    /// Adds the turbulence field of `spec` (generated here).
     pub fn set_turbulence(&mut self, spec: TurbulenceSpec) -> Result<(), String> {
+        let field = TurbulenceField::generate(&spec)?;
         self.turbulence_axis = Vector2::new(spec.direction.cos(), spec.direction.sin());
-        self.turbulence = Some(Arc::new(TurbulenceField::generate(&spec)?));
+        self.turbulence = Some(Arc::new(field));
         Ok(())
+    }
+
+    /// The turbulence's fast part is centred on the earth point `hubs_midpoint` from now on.
+    pub fn follow(&mut self, hubs_midpoint: &Vector3<f64>) {
+        let (a, p) = (self.turbulence_axis, hubs_midpoint);
+        self.turbulence_centre = Vector2::new(a.x * p.y - a.y * p.x, p.z);
     }
 
     /// Takes the turbulence field away: the mean flow is left.
@@ -174,7 +185,7 @@ impl Flow {
             } else {
                 *position
             };
-            let d = field.sample(&p, time) * speed;
+            let d = field.sample(&p, time, &self.turbulence_centre) * speed;
             v += if turned {
                 Vector3::new(a.x * d.x - a.y * d.y, a.y * d.x + a.x * d.y, d.z)
             } else {
@@ -265,6 +276,9 @@ mod tests {
             x0: 0.0,
             centre_depth: 75.0,
             direction: 0.0,
+            record: 3600.0,
+            hub_offset: 19.1,
+            rotor_radius: 10.0,
         })
         .unwrap();
         let beta = 0.3_f64;
@@ -282,8 +296,12 @@ mod tests {
                 v.z,
             )
         };
+        let hubs = Vector3::new(5.0, 8.0, 77.0);
+        f.follow(&hubs);
+        g.follow(&turn(hubs));
         for (p, t) in [
             (Vector3::new(10.0, -7.0, 80.0), 12.3),
+            (Vector3::new(-2.0, 20.0, 70.0), 300.0),
             (Vector3::new(-40.0, 25.0, 60.0), 700.0),
         ] {
             let (a, b) = (turn(f.velocity(&p, t)), g.velocity(&turn(p), t));

@@ -1,0 +1,136 @@
+//! One stored part of the field: a regular grid of nodes in the field's cross-flow plane, each
+//! with the three components' periodic series, and its interpolation.
+
+/// ⌊x⌋ without a libm call (NaN gives 0, ±∞ saturate).
+#[inline(always)]
+pub(super) fn floor_i64(x: f64) -> i64 {
+    let i = x as i64;
+    i - ((i as f64) > x) as i64
+}
+
+/// Nodes, spacing and series of one grid. Node (iy, iz) is number iz·ny + iy; the three
+/// components of a node are stored side by side for each sample,
+/// `data[(node·samples + n)·3 + c]`, so that the two samples a time interpolation reads of all
+/// three components are six neighbouring values, one or two cache lines.
+#[derive(Clone)]
+pub(super) struct Grid {
+    pub ny: usize,
+    pub nz: usize,
+    pub spacing: f64,
+    inv_spacing: f64,
+    pub samples: usize,
+    pub dt: f64,
+    inv_dt: f64,
+    pub data: Vec<f32>,
+}
+
+/// Where a point falls in a grid: the first node of its cell, the fractions within it, and the
+/// weight the grid's values take there (1 inside; see [`Grid::locate_tapered`]).
+#[derive(Clone, Copy)]
+pub(super) struct Place {
+    node: usize,
+    fy: f64,
+    fz: f64,
+    pub weight: f64,
+}
+
+/// The grid coordinate `g` (in spacings from the first node) held within [0, cells]: the cell
+/// and the fraction in it, and how far outside `g` was [spacings]. NaN stays NaN in the
+/// fraction (and casts to cell 0).
+#[inline(always)]
+fn hold(g: f64, cells: usize) -> (usize, f64, f64) {
+    let len = cells as f64;
+    let m = g.clamp(0.0, len);
+    let i = (m as usize).min(cells - 1);
+    let outside = (-g).max(g - len).max(0.0);
+    (i, m - i as f64, outside)
+}
+
+impl Grid {
+    /// A grid of `ny` × `nz` nodes `spacing` apart with `samples` samples `dt` apart, zero.
+    pub fn zeros(ny: usize, nz: usize, spacing: f64, samples: usize, dt: f64) -> Grid {
+        Grid {
+            ny,
+            nz,
+            spacing,
+            inv_spacing: 1.0 / spacing,
+            samples,
+            dt,
+            inv_dt: 1.0 / dt,
+            data: vec![0.0; ny * nz * samples * 3],
+        }
+    }
+
+    pub fn nodes(&self) -> usize {
+        self.ny * self.nz
+    }
+
+    /// Bytes of the stored series.
+    pub fn bytes(&self) -> usize {
+        self.data.len() * std::mem::size_of::<f32>()
+    }
+
+    /// The place of grid coordinates (gy, gz) [m from node (0, 0)], held at the edges: outside
+    /// the grid a point takes the nearest edge's values.
+    #[inline(always)]
+    pub fn locate(&self, gy: f64, gz: f64) -> Place {
+        let (iy, fy, _) = hold(gy * self.inv_spacing, self.ny - 1);
+        let (iz, fz, _) = hold(gz * self.inv_spacing, self.nz - 1);
+        Place {
+            node: iz * self.ny + iy,
+            fy,
+            fz,
+            weight: 1.0,
+        }
+    }
+
+    /// As [`Grid::locate`], with a weight that falls linearly from 1 at the edge to 0 one
+    /// spacing outside it, so that the grid's contribution fades out continuously.
+    #[inline(always)]
+    pub fn locate_tapered(&self, gy: f64, gz: f64) -> Place {
+        let (iy, fy, oy) = hold(gy * self.inv_spacing, self.ny - 1);
+        let (iz, fz, oz) = hold(gz * self.inv_spacing, self.nz - 1);
+        Place {
+            node: iz * self.ny + iy,
+            fy,
+            fz,
+            weight: (1.0 - oy).max(0.0) * (1.0 - oz).max(0.0),
+        }
+    }
+
+    /// The series' value at `place` and series time `tau` [s] (any real; the series is
+    /// periodic): linear in time, bilinear in space, times the place's weight.
+    #[inline(always)]
+    pub fn value(&self, place: &Place, tau: f64) -> [f64; 3] {
+        let s = tau * self.inv_dt;
+        let fl = floor_i64(s);
+        let ft = s - fl as f64; // exact; NaN for non-finite input
+        let n0 = fl.rem_euclid(self.samples as i64) as usize;
+        let n1 = if n0 + 1 == self.samples { 0 } else { n0 + 1 };
+        let (fy, fz) = (place.fy, place.fz);
+        let m = place.node;
+        let corners = [
+            (m, (1.0 - fy) * (1.0 - fz)),
+            (m + 1, fy * (1.0 - fz)),
+            (m + self.ny, (1.0 - fy) * fz),
+            (m + self.ny + 1, fy * fz),
+        ];
+        let mut out = [0.0; 3];
+        for (node, w) in corners {
+            let base = node * self.samples;
+            let a = &self.data[(base + n0) * 3..][..3];
+            let b = &self.data[(base + n1) * 3..][..3];
+            for c in 0..3 {
+                let (a, b) = (a[c] as f64, b[c] as f64);
+                out[c] += w * (a + ft * (b - a));
+            }
+        }
+        out.map(|v| v * place.weight)
+    }
+
+    /// Component `c` of node `node` at sample `n`.
+    #[inline]
+    pub fn at(&self, node: usize, n: usize, c: usize) -> f32 {
+        self.data[(node * self.samples + n) * 3 + c]
+    }
+}

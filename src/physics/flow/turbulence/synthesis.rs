@@ -1,0 +1,317 @@
+//! Veers' method on one grid: for each spectral line, Fourier coefficients at the nodes with
+//! the Veers coherence between them; then each node's series by an inverse FFT over the lines.
+//!
+//! The coherence of line k between two nodes is exp(−a_k·r), a function of their distance r
+//! alone, so on a regular grid the coherence matrix is block-Toeplitz: it is embedded in a
+//! circulant one on a torus of My × Mz ≥ 2(ny − 1) × 2(nz − 1) nodes, whose eigenvalues λ are
+//! the 2-D FFT of the coherence on the torus, and the coefficients are the FFT of √(λ/M)·e^{iφ}
+//! with one random phase φ per torus node, read at the grid's nodes (Dietrich & Newsam 1997;
+//! Chan & Wood 1997). Their covariance is exactly the coherence wherever λ ≥ 0. Where the
+//! exponential's reach is long against the torus some λ are negative; the torus is then padded
+//! until the negative part is at most [`EMBEDDING_TOLERANCE`] of the trace, and what is left is
+//! set to zero, which changes no coherence between the nodes by more than that (a unit test
+//! measures it for every line of the default field). This costs two small 2-D FFTs per line
+//! and component instead of a Cholesky factor of the nodes' matrix.
+
+use super::grid::Grid;
+use rand_chacha::rand_core::Rng;
+use rand_chacha::ChaCha8Rng;
+use rustfft::num_complex::Complex;
+use rustfft::{Fft, FftPlannerScalar};
+use std::f64::consts::TAU;
+use std::sync::Arc;
+
+/// Below this coherence of the nearest nodes a line's coherence matrix is taken as the
+/// identity: one independent phase per node. Against 1e-8 the stored values of the former
+/// 8 m grid moved by at most 1.3e-6 of the mean speed (their RMS is 0.058).
+pub(super) const IDENTITY_COHERENCE: f64 = 1e-4;
+/// The largest negative part of a circulant embedding's eigenvalues, relative to their sum,
+/// left to be set to zero.
+pub(super) const EMBEDDING_TOLERANCE: f64 = 1e-3;
+
+/// The smallest n' ≥ n whose only prime factors are 2, 3 and 5: sizes rustfft transforms fast.
+fn smooth_size(n: usize) -> usize {
+    let mut m = n.max(1);
+    loop {
+        let mut r = m;
+        for p in [2, 3, 5] {
+            while r % p == 0 {
+                r /= p;
+            }
+        }
+        if r == 1 {
+            return m;
+        }
+        m += 1;
+    }
+}
+
+/// The torus a line with coherence decay `decay` [1/m] is embedded in, the square roots of its
+/// eigenvalues over M laid out [kz][ky], and the negative part set to zero (relative).
+pub(super) struct Embedding {
+    pub my: usize,
+    pub mz: usize,
+    root: Vec<f64>,
+    pub clipped: f64,
+}
+
+/// 2-D FFTs on tori of one size, with their buffers.
+pub(super) struct Torus {
+    my: usize,
+    mz: usize,
+    fy: Arc<dyn Fft<f64>>,
+    fz: Arc<dyn Fft<f64>>,
+    a: Vec<Complex<f64>>,
+    b: Vec<Complex<f64>>,
+    scratch: Vec<Complex<f64>>,
+}
+
+impl Torus {
+    fn new(planner: &mut FftPlannerScalar<f64>, my: usize, mz: usize) -> Torus {
+        let fy = planner.plan_fft_forward(my);
+        let fz = planner.plan_fft_forward(mz);
+        let len = fy
+            .get_inplace_scratch_len()
+            .max(fz.get_inplace_scratch_len());
+        Torus {
+            my,
+            mz,
+            fy,
+            fz,
+            a: vec![Complex::new(0.0, 0.0); my * mz],
+            b: vec![Complex::new(0.0, 0.0); my * mz],
+            scratch: vec![Complex::new(0.0, 0.0); len],
+        }
+    }
+
+    /// The 2-D DFT of `a` laid out [z][y] into `b` laid out [ky][kz].
+    fn transform(&mut self) {
+        let (my, mz) = (self.my, self.mz);
+        self.fy.process_with_scratch(&mut self.a, &mut self.scratch);
+        for iz in 0..mz {
+            for iy in 0..my {
+                self.b[iy * mz + iz] = self.a[iz * my + iy];
+            }
+        }
+        self.fz.process_with_scratch(&mut self.b, &mut self.scratch);
+    }
+}
+
+/// Synthesises `grid`'s series: line k = 1 … amp.len() − 1 with amplitude `amp[k]` (the
+/// √(S_k·Δf/2) of a lone node; 0: the grid carries no such line) and coherence decay
+/// `decay·k` per metre between nodes; each series then scaled so that its variance over the
+/// record is exactly `variance`. The phases are drawn from `rng` line by line, u, v, w, and
+/// within a component node by node (or torus node by torus node, z outer, y inner). Returns
+/// the largest negative part of an embedding that was set to zero.
+pub(super) fn synthesize(
+    grid: &mut Grid,
+    amp: &[f64],
+    decay: f64,
+    variance: f64,
+    rng: &mut ChaCha8Rng,
+    planner: &mut FftPlannerScalar<f64>,
+) -> Result<f64, String> {
+    let n = grid.samples;
+    let nodes = grid.nodes();
+    if amp.len() > n / 2 {
+        return Err(format!(
+            "{} lines do not fit a series of {n} samples",
+            amp.len() - 1
+        ));
+    }
+    let unit = UnitPhasors::new();
+    let (ny, nz, spacing) = (grid.ny, grid.nz, grid.spacing);
+    // Series (node j, component c) keeps its coefficients X(k) as f32 pairs in its own stretch
+    // of the output, data[j·3N + c·N + 2(k − 1)…], until its FFT replaces them by the series
+    // (no second array, whose first touch by the OS cost more than the arithmetic). Its energy
+    // Σ|X_k|² is summed on the way: by Parseval the series' mean square is 2·Σ|X_k|².
+    let mut energy = vec![0.0; 3 * nodes];
+    let data = &mut grid.data;
+    let mut put = |j: usize, c: usize, k: usize, x: Complex<f64>| {
+        let (re, im) = (x.re as f32, x.im as f32);
+        let at = j * 3 * n + c * n + 2 * (k - 1);
+        data[at] = re;
+        data[at + 1] = im;
+        energy[j * 3 + c] += (re as f64).powi(2) + (im as f64).powi(2);
+    };
+    let mut tori: Vec<Torus> = Vec::new();
+    let mut worst_clipped = 0.0f64;
+    for (k, &a) in amp.iter().enumerate().skip(1) {
+        if a <= 0.0 {
+            continue;
+        }
+        let d = decay * k as f64;
+        if (-d * spacing).exp() < IDENTITY_COHERENCE {
+            for c in 0..3 {
+                for j in 0..nodes {
+                    put(j, c, k, unit.at(rng.next_u64() >> 11) * a);
+                }
+            }
+            continue;
+        }
+        let e = embed([ny, nz], spacing, d, planner, &mut tori);
+        worst_clipped = worst_clipped.max(e.clipped);
+        let t = tori
+            .iter_mut()
+            .find(|t| t.my == e.my && t.mz == e.mz)
+            .expect("embed made this torus");
+        for c in 0..3 {
+            for (z, root) in t.a.iter_mut().zip(&e.root) {
+                *z = unit.at(rng.next_u64() >> 11) * *root;
+            }
+            t.transform();
+            for iz in 0..nz {
+                for iy in 0..ny {
+                    put(iz * ny + iy, c, k, t.b[iy * t.mz + iz] * a);
+                }
+            }
+        }
+    }
+    to_series(grid, &energy, variance, planner);
+    Ok(worst_clipped)
+}
+
+/// The circulant embedding of coherence decay `d` [1/m] on a grid of `nodes` (across, in
+/// depth) `spacing` apart: the smallest torus (among padding by 0, ½, 1, 2 and 4 reaches 1/d
+/// each side) whose negative eigenvalues stay within [`EMBEDDING_TOLERANCE`], else the largest.
+pub(super) fn embed(
+    [ny, nz]: [usize; 2],
+    spacing: f64,
+    d: f64,
+    planner: &mut FftPlannerScalar<f64>,
+    tori: &mut Vec<Torus>,
+) -> Embedding {
+    let reach = 1.0 / (d * spacing); // in spacings
+    let mut best = None;
+    for pad in [0.0, 0.5, 1.0, 2.0, 4.0] {
+        let p = (pad * reach).ceil() as usize;
+        let my = smooth_size(2 * (ny - 1) + 2 * p);
+        let mz = smooth_size(2 * (nz - 1) + 2 * p);
+        if !tori.iter().any(|t| t.my == my && t.mz == mz) {
+            tori.push(Torus::new(planner, my, mz));
+        }
+        let t = tori
+            .iter_mut()
+            .find(|t| t.my == my && t.mz == mz)
+            .expect("just made");
+        for iz in 0..mz {
+            let dz = iz.min(mz - iz) as f64;
+            for iy in 0..my {
+                let dy = iy.min(my - iy) as f64;
+                let r = spacing * dy.hypot(dz);
+                t.a[iz * my + iy] = Complex::new((-d * r).exp(), 0.0);
+            }
+        }
+        t.transform();
+        let m = (my * mz) as f64;
+        let negative: f64 = t.b.iter().map(|l| (-l.re).max(0.0)).sum::<f64>() / m;
+        let mut root = vec![0.0; my * mz];
+        for ky in 0..my {
+            for kz in 0..mz {
+                root[kz * my + ky] = (t.b[ky * mz + kz].re.max(0.0) / m).sqrt();
+            }
+        }
+        best = Some(Embedding {
+            my,
+            mz,
+            root,
+            clipped: negative,
+        });
+        if negative <= EMBEDDING_TOLERANCE {
+            break;
+        }
+    }
+    best.expect("at least one padding tried")
+}
+
+/// Replaces each node's coefficients by its three series, interleaved (see [`Grid`]), each
+/// scaled to `variance` over the record. Two real series per complex inverse FFT: x_a + i x_b
+/// from A + iB on the lines and conj(A) + i conj(B) on their mirrors (lines 0 and N/2 zero):
+/// nodes are taken two at a time, (u, v) of each and the w of both.
+fn to_series(grid: &mut Grid, energy: &[f64], variance: f64, planner: &mut FftPlannerScalar<f64>) {
+    let n = grid.samples;
+    let nodes = grid.nodes();
+    let lines = n / 2; // lines 1 … lines − 1 can be present
+    let fft = planner.plan_fft_inverse(n);
+    let mut scratch = vec![Complex::new(0.0, 0.0); fft.get_inplace_scratch_len()];
+    let mut bufs = [
+        vec![Complex::new(0.0, 0.0); n],
+        vec![Complex::new(0.0, 0.0); n],
+        vec![Complex::new(0.0, 0.0); n],
+    ];
+    let sigma = variance.max(0.0).sqrt();
+    let scale = |e: f64| {
+        if e > 0.0 {
+            sigma / (2.0 * e).sqrt()
+        } else {
+            0.0
+        }
+    };
+    let data = &mut grid.data;
+    for j in (0..nodes).step_by(2) {
+        let second = j + 1 < nodes;
+        // (series a, series b) of each buffer, as (node, component); None: no series.
+        let pairs = [
+            ((j, 0), Some((j, 1))),
+            ((j, 2), second.then_some((j + 1, 2))),
+            ((j + 1, 0), Some((j + 1, 1))),
+        ];
+        let used = if second { 3 } else { 2 };
+        for (buf, &(a, b)) in bufs.iter_mut().zip(&pairs).take(used) {
+            let coefficient = |(node, c): (usize, usize), k: usize| {
+                let at = node * 3 * n + c * n + 2 * (k - 1);
+                Complex::new(data[at] as f64, data[at + 1] as f64)
+            };
+            for k in 1..lines {
+                let x = coefficient(a, k);
+                let y = b.map_or(Complex::new(0.0, 0.0), |b| coefficient(b, k));
+                buf[k] = Complex::new(x.re - y.im, x.im + y.re);
+                buf[n - k] = Complex::new(x.re + y.im, y.re - x.im);
+            }
+            buf[0] = Complex::new(0.0, 0.0);
+            buf[lines] = Complex::new(0.0, 0.0);
+            // An odd N leaves two bins between the lines and their mirrors.
+            buf[n - lines] = Complex::new(0.0, 0.0);
+            fft.process_with_scratch(buf, &mut scratch);
+        }
+        for (buf, &(a, b)) in bufs.iter().zip(&pairs).take(used) {
+            let ga = scale(energy[a.0 * 3 + a.1]);
+            for (i, z) in buf.iter().enumerate() {
+                data[(a.0 * n + i) * 3 + a.1] = (z.re * ga) as f32;
+            }
+            if let Some(b) = b {
+                let gb = scale(energy[b.0 * 3 + b.1]);
+                for (i, z) in buf.iter().enumerate() {
+                    data[(b.0 * n + i) * 3 + b.1] = (z.im * gb) as f32;
+                }
+            }
+        }
+    }
+}
+
+/// e^(iφ) for the phases φ = 2π·m·2⁻⁵³ of 53-bit integers m, without a sine and cosine per
+/// phase: the top 10 bits of m pick one of 1024 phasors tabulated with libm, the remaining 43
+/// bits (φ below 2π/1024) rotate it by a Taylor series that is exact to 1e-19. Within 1e-15 of
+/// `Complex::from_polar(1, φ)`, whose phase near 2π is itself rounded to 8.9e-16.
+pub(super) struct UnitPhasors([Complex<f64>; 1 << PHASOR_BITS]);
+
+const PHASOR_BITS: u32 = 10;
+
+impl UnitPhasors {
+    pub fn new() -> Self {
+        UnitPhasors(std::array::from_fn(|j| {
+            Complex::from_polar(1.0, TAU * j as f64 / (1 << PHASOR_BITS) as f64)
+        }))
+    }
+
+    #[inline]
+    pub fn at(&self, m: u64) -> Complex<f64> {
+        let low_bits = 53 - PHASOR_BITS;
+        let coarse = self.0[(m >> low_bits) as usize];
+        let x = TAU * ((m & ((1 << low_bits) - 1)) as f64 * (1.0 / (1u64 << 53) as f64));
+        let x2 = x * x;
+        let sin = x * (1.0 - x2 * (1.0 / 6.0) * (1.0 - x2 * (1.0 / 20.0)));
+        let cos = 1.0 - x2 * 0.5 * (1.0 - x2 * (1.0 / 12.0) * (1.0 - x2 * (1.0 / 30.0)));
+        coarse * Complex::new(cos, sin)
+    }
+}
