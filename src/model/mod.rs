@@ -346,23 +346,13 @@ impl Simulation {
             })?;
         }
         let still = sim.start_turbulence()?;
-        let turbulent_start = if sim.flow.turbulence().is_none() {
-            None
-        } else if !internal {
-            let body = sim.body();
-            sim.balance_rotors(&body);
-            None
-        } else {
-            sim.settle_in_turbulence(at_equilibrium && warning.is_none())
-        };
-        let warning = match (warning, turbulent_start) {
-            (Some(a), Some(b)) => Some(format!("{a}; {b}")),
-            (a, b) => a.or(b),
-        };
         sim.start_waves()?;
         sim.start_controller();
         sim.fill_instantly();
         sim.apply_generator_inputs();
+        if internal {
+            sim.run_in()?;
+        }
         let warning = match (warning, still) {
             (Some(a), Some(b)) => Some(format!("{a}; {b}")),
             (a, b) => a.or(b),
@@ -420,7 +410,12 @@ impl Simulation {
         }
     }
 
-    /// Turbulence joins after the static start, which balances the mean flow: the field is
+    /// Turbulence joins after the static start, which balances the mean flow: that is the
+    /// body's place (a static balance in the frozen field of one instant, tried, found none
+    /// for 4 of seeds 1–8 at TI 10 %, Newton stopping 10–100 m from the mean's depth: that
+    /// instant's flow, gone a minute later, would carry the body far). The rotors are then
+    /// balanced again, spin and wake, in the flow they meet at t = 0, so that the run starts
+    /// without the jump of rotors turning for water they do not meet. The field is
     /// generated for the mean current at the start's rotor axis depth, carried along its
     /// direction, centred there and frozen from the body's start position. Without a mean current at the start there is no speed
     /// to advect it with: the run goes on without turbulence, and the reason comes back as a
@@ -454,21 +449,38 @@ impl Simulation {
         };
         self.flow.set_turbulence(spec)?;
         self.follow_body();
+        let body = self.body();
+        self.balance_rotors(&body);
         Ok(None)
     }
 
-    /// The start in the turbulent flow the turbine meets at t = 0: the static solve of the mean
-    /// current again (over the same unknowns, `full` or x alone), now in the frozen field at
-    /// the start, with the rotors balanced in it, so that the run starts without the jump of
-    /// a turbine balanced for water it does not meet. If it finds no balance, the mean
-    /// current's start stays and the reason comes back as a warning.
-    fn settle_in_turbulence(&mut self, full: bool) -> Option<String> {
-        let before = self.clone();
-        let why = static_start::settle(self, full).err()?;
-        *self = before;
-        Some(format!(
-            "no static balance in the turbulent flow at t = 0 was found ({why}): the run starts from the mean current's, and its first seconds show the turbine meeting the turbulence"
-        ))
+    /// With turbulence, the turbine meets the field for `turbulence_run_in` seconds before
+    /// the start time, the fluctuations faded in as sin² over the first half: the run starts
+    /// with the body, cable, rotors and controller in motion with the flow they met, not
+    /// balanced for a mean flow that no instant has. Rotors balanced in the flow of t = 0 alone
+    /// still left power jumps of up to 128 kW in the first 5 s at TI 10 %, from the body's surge
+    /// under the thrust of that instant.
+    fn run_in(&mut self) -> Result<(), String> {
+        let span = self.p.parameters.turbulence_run_in;
+        if self.flow.turbulence().is_none() || span <= 0.0 {
+            return Ok(());
+        }
+        let start = self.x.time;
+        let steps = (span / RUN_IN_STEP).ceil() as usize;
+        let h = span / steps as f64;
+        self.x.time = start - span;
+        for i in 0..steps {
+            let ramp = (2.0 * i as f64 / steps as f64).min(1.0);
+            self.flow
+                .set_turbulence_gain((0.5 * std::f64::consts::PI * ramp).sin().powi(2));
+            self.advance(h)
+                .map_err(|why| format!("the turbulence run-in before the start failed: {why}"))?;
+        }
+        self.flow.set_turbulence_gain(1.0);
+        self.x.time = start;
+        self.m.rotor_loads_now = None;
+        self.x.previous_rotor_loads = None;
+        Ok(())
     }
 
     /// The waves join after the static start too, which balances the mean current, not the
@@ -697,6 +709,9 @@ impl Simulation {
         Ok(())
     }
 }
+
+/// The run-in's communication step [s].
+const RUN_IN_STEP: f64 = 0.1;
 
 /// The parts the tests can switch off to isolate one effect (`testing.rs`); in the FMU all are
 /// always included.

@@ -50,6 +50,8 @@ pub struct Flow {
     turbulence_axis: Vector2<f64>,
     /// Where the field's fast part is centred: the hubs' midpoint in the field's frame (y, z).
     turbulence_centre: Vector2<f64>,
+    /// The share of the fluctuations the water carries: 1, less while a run-in fades them in.
+    turbulence_gain: f64,
     /// The sea, if any, shared by the copies of one run.
     waves: Option<Arc<Waves>>,
 }
@@ -74,6 +76,7 @@ impl Flow {
             turbulence: None,
             turbulence_axis: Vector2::x(),
             turbulence_centre: Vector2::zeros(),
+            turbulence_gain: 1.0,
             waves: None,
         }
     }
@@ -105,6 +108,11 @@ impl Flow {
         self.turbulence_axis = Vector2::new(spec.direction.cos(), spec.direction.sin());
         self.turbulence = Some(Arc::new(field));
         Ok(())
+    }
+
+    /// The water carries `gain` of the turbulence's fluctuations from now on.
+    pub fn set_turbulence_gain(&mut self, gain: f64) {
+        self.turbulence_gain = gain;
     }
 
     /// The turbulence's fast part is centred on the earth point `hubs_midpoint` from now on.
@@ -185,7 +193,8 @@ impl Flow {
             } else {
                 *position
             };
-            let d = field.sample(&p, time, &self.turbulence_centre) * speed;
+            let d =
+                field.sample(&p, time, &self.turbulence_centre) * (speed * self.turbulence_gain);
             v += if turned {
                 Vector3::new(a.x * d.x - a.y * d.y, a.y * d.x + a.x * d.y, d.z)
             } else {
