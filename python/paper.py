@@ -430,15 +430,18 @@ def slides_block(design):
     runs = design["runs"]["slides"]
     lines = [
         "| `current_shear` [1/s] | turbulence intensity | depth mean [m] | depth std [m] | pitch mean [°] "
-        "| pitch std [°] | `power` (both) mean [kW] | `power` std [kW] |",
-        "|" + "---|" * 8,
+        "| pitch std [°] | `power` (both) mean [kW] | `power` std [kW] "
+        "| `root_flap_moment_1` mean [kN m] | its std [kN m] | `root_edge_moment_1` std [kN m] |",
+        "|" + "---|" * 11,
     ]
     for shear, ti in SLIDES:
         tail = window(runs[(shear, ti)], SLIDES_FROM)
         p, pw = deg(tail["pitch"]), kw(tail["power"])
+        flap, edge = tail["root_flap_moment_1"] / 1e3, tail["root_edge_moment_1"] / 1e3
         lines.append(
             f"| {mark(design, 'slides', (shear, ti), f'{shear:g}')} | {100 * ti:.0f} % | {num(float(tail['depth'].mean()))} | {float(tail['depth'].std()):.2f} "
-            f"| {num(float(p.mean()), 2)} | {float(p.std()):.2f} | {num(float(pw.mean()), 0)} | {float(pw.std()):.0f} |"
+            f"| {num(float(p.mean()), 2)} | {float(p.std()):.2f} | {num(float(pw.mean()), 0)} | {float(pw.std()):.0f} "
+            f"| {num(float(flap.mean()), 0)} | {float(flap.std()):.0f} | {float(edge.std()):.0f} |"
         )
     return [
         f"Open loop, 50/50 fills, 1.6 m/s (at the shear reference depth, 75 m), turbulence seed 1; "
