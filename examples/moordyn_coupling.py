@@ -174,7 +174,9 @@ def runs(fmu, stop=1200.0, step=0.1, intensity=0.0, water="probes", acceleration
     """(internal, coupled) runs of `stop` seconds at turbulence intensity `intensity` (default
     seed) and further `start_values` (e.g. waves, another seed), the coupled one from the internal one's
     start: dicts of arrays, "time" and COMPARED."""
-    start_values = {"turbulence_intensity": intensity, **(start_values or {})}
+    # No turbulence run-in: the coupled turbine, whose cable is MoorDyn's, cannot have one, and
+    # the two must start alike.
+    start_values = {"turbulence_intensity": intensity, "turbulence_run_in": 0.0, **(start_values or {})}
     result = internal_run(str(fmu), stop, step, start_values)
     internal = {name: np.asarray(result[name], dtype=float) for name in ["time", *COMPARED]}
     begin = {n: float(internal[n][0]) for n in ("x", "depth")}

@@ -77,6 +77,21 @@ def test_a_probe_upstream_reads_the_sheared_current(new_slave, vr):
     assert v == 0.0 and w == 0.0
 
 
+def rot_x(a):
+    c, s = math.cos(a), math.sin(a)
+    return np.array([[1, 0, 0], [0, c, -s], [0, s, c]])
+
+
+def rot_y(a):
+    c, s = math.cos(a), math.sin(a)
+    return np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]])
+
+
+def rot_z(a):
+    c, s = math.cos(a), math.sin(a)
+    return np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])
+
+
 def test_probes_report_the_water_the_turbine_meets(new_slave, vr):
     """A probe put at the hub reads the hub's speed, in a turned, turbulent current, at every
     communication point: the probes sample the one field the turbine's parts sample."""
@@ -85,16 +100,15 @@ def test_probes_report_the_water_the_turbine_meets(new_slave, vr):
     body = [vr[n] for n in ("x", "y", "depth", "yaw", "pitch", "roll")]
     for step in range(30):
         t = step * 1.0
-        # The hubs are in the body frame at y = ±19.1 m (starboard +) about 0.57 m below the
-        # origin; at this attitude the probe goes where rotor 1's hub is, to centimetres.
+        # Rotor 1's hub is at (3, 19.1, 0.57) m in the body frame (x forward, y starboard, z
+        # down); body to earth is a half turn about z (earth x downstream), then yaw, pitch and
+        # roll (docs/physics.md, "Frames and signs").
         x, y, depth, yaw, pitch, roll = slave.getReal(body)
         speed = slave.getReal([vr["hub_flow_speed_1"]])[0]
-        # Rotor 1 on the starboard side; starboard of a turbine facing upstream (heading yaw + π).
-        heading = yaw + math.pi
-        hub = (x - 19.1 * math.sin(heading), y + 19.1 * math.cos(heading))
-        slave.setReal(where, [hub[0], hub[1], depth])
+        hub = np.array([x, y, depth]) + rot_z(math.pi + yaw) @ rot_y(pitch) @ rot_x(roll) @ np.array([3.0, 19.1, 0.57])
+        slave.setReal(where, list(hub))
         u, v, w = slave.getReal(velocity)
-        assert math.sqrt(u * u + v * v + w * w) == pytest.approx(speed, rel=0.03)
+        assert math.sqrt(u * u + v * v + w * w) == pytest.approx(speed, rel=1e-6)
         slave.doStep(currentCommunicationPoint=t, communicationStepSize=1.0)
 
 

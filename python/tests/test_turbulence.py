@@ -44,8 +44,9 @@ def test_power_fluctuates_and_its_mean_follows_the_mean_hub_speed(new_slave, vr,
     # The rotors turn what the flow brings: the mean power is the laminar power scaled by the
     # mean cube of the speed they met, less what the rotors lose off their design point in the
     # gusts (their inertia lags the torque law; the body pitches) — a loss that grows with the
-    # intensity (measured: 1.4 % at TI 10 %, 5.7 % at 20 %).
-    assert expected * (1 - 0.4 * intensity) < power.mean() < expected * 1.01
+    # intensity (measured: 5.3 % at TI 10 %, 12.5 % at 20 %; 1.4 % and 5.7 % with the former
+    # single 8 m grid, whose rotors met a third of the spec's fluctuations above 0.03 Hz).
+    assert expected * (1 - 0.75 * intensity) < power.mean() < expected * 1.01
     assert abs(power.mean() - laminar_power) < 0.25 * laminar_power
 
 
