@@ -1,8 +1,10 @@
 """How a turbulent run starts and what its record holds, through FMPy at TI 10 %, seeds 1-8.
 
-The start: with the default 120 s run-in the turbine has met the field before t = 0, so the
+The start: with the default 30 s run-in the turbine has met the field before t = 0, so the
 power's change over the first 5 s is no larger than the 99th percentile of its 5 s changes later
-in the run (the flow at t = 0 explains it); without the run-in it is up to 6.6 times that.
+in the run (the flow at t = 0 explains it; measured 0.06-0.79 of it); without the run-in, the
+rotors balanced in the flow at t = 0 and the body in the mean flow's balance, it is 0.87-2.36
+times that (the former start, which balanced the rotors for the mean flow too, up to 6.65).
 The record: with `turbulence_record` equal to the run's length, the run-mean of the field at a
 point fixed in the water is the mean current (to f32 rounding where only the slow part reaches;
 where the rotors' fast part passes, it moves with them and adds a few mm/s)."""
@@ -39,11 +41,11 @@ def test_the_run_starts_in_motion_with_the_flow_it_meets(fmu_path, seed):
 
 
 def test_without_the_run_in_the_start_jumps(fmu_path):
-    # Seed 3 is the one whose start jumped most before the run-in (128 kW with the rotors
-    # balanced in the flow at t = 0).
-    first, p99 = start_jump(run(fmu_path, 600.0, turbulence_seed=3, turbulence_run_in=0.0)["power"])
-    print(f"no run-in, seed 3: first 5 s {first / 1e3:.1f} kW, later p99 {p99 / 1e3:.1f} kW")
-    assert first > 2 * p99
+    # Seed 6's start jumps most without the run-in (56 kW in 5 s, 2.36 times the later 99th
+    # percentile); with it, 11.7 kW.
+    first, p99 = start_jump(run(fmu_path, 1200.0, turbulence_seed=6, turbulence_run_in=0.0)["power"])
+    print(f"no run-in, seed 6: first 5 s {first / 1e3:.1f} kW, later p99 {p99 / 1e3:.1f} kW")
+    assert first > 1.5 * p99
 
 
 def test_a_record_as_long_as_the_run_has_the_mean_current_as_its_mean(fmu_path):

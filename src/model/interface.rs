@@ -68,10 +68,10 @@ pub fn validate(p: &Parameters, inputs: &Inputs, design: &Design) -> Result<(), 
             p.rotor_sense_1, p.rotor_sense_2
         ));
     }
-    let steps = p.turbulence_record / crate::physics::flow::turbulence::DT;
+    let steps = p.turbulence_record / crate::physics::flow::turbulence::COARSE_DT;
     if steps != steps.round() {
         return Err(format!(
-            "turbulence_record {} s must be a whole number of the field's 0.25 s steps",
+            "turbulence_record {} s must be a whole number of 10 s, the field's coarse step",
             p.turbulence_record
         ));
     }

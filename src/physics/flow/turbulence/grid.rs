@@ -107,7 +107,8 @@ impl Grid {
         let ft = s - fl as f64; // exact; NaN for non-finite input
         let n0 = fl.rem_euclid(self.samples as i64) as usize;
         let n1 = if n0 + 1 == self.samples { 0 } else { n0 + 1 };
-        let (fy, fz) = (place.fy, place.fz);
+        // In f32, the storage's precision: the weights' rounding (6e-8) is far below it.
+        let (fy, fz, ft) = (place.fy as f32, place.fz as f32, ft as f32);
         let m = place.node;
         let corners = [
             (m, (1.0 - fy) * (1.0 - fz)),
@@ -115,17 +116,16 @@ impl Grid {
             (m + self.ny, (1.0 - fy) * fz),
             (m + self.ny + 1, fy * fz),
         ];
-        let mut out = [0.0; 3];
+        let mut out = [0f32; 3];
         for (node, w) in corners {
             let base = node * self.samples;
             let a = &self.data[(base + n0) * 3..][..3];
             let b = &self.data[(base + n1) * 3..][..3];
             for c in 0..3 {
-                let (a, b) = (a[c] as f64, b[c] as f64);
-                out[c] += w * (a + ft * (b - a));
+                out[c] += w * (a[c] + ft * (b[c] - a[c]));
             }
         }
-        out.map(|v| v * place.weight)
+        out.map(|v| v as f64 * place.weight)
     }
 
     /// Component `c` of node `node` at sample `n`.

@@ -31,8 +31,8 @@
 //! on different lines, are uncorrelated over the record.
 //! - *Coarse grid*, fixed in the water: [`COARSE_SPACING`] = 8 m across and in depth, ±192 m
 //!   across the start's mean flow and ±80 m in depth around its rotor axis (49 × 21 nodes), at
-//!   [`COARSE_DT`] ≈ 10 s (linear interpolation in time loses 1 % of the variance at
-//!   0.004 Hz). Over 8 m the slow lines' coherence is 0.96 at 1/3600 Hz and 0.58 at 0.004 Hz.
+//!   [`COARSE_DT`] = 10 s (linear interpolation in time loses 1 % of the variance at
+//!   0.004 Hz; the record is therefore a multiple of 10 s). Over 8 m the slow lines' coherence is 0.96 at 1/3600 Hz and 0.58 at 0.004 Hz.
 //!   Beyond its edges a point takes the nearest edge's values (no mirrored copy of the field).
 //!   The turbine wandered within −116…+86 m across and ±60 m in depth in 8 hours at TI 10 %.
 //! - *Fine grid*, following the rotors: its nodes are spaced the hubs' half distance over
@@ -49,15 +49,20 @@
 //! rotors (the cable below the body, far probes): they meet the slow part only.
 //!
 //! **Synthesis** (`synthesis.rs`): per line the coefficients of all nodes of a grid with the
-//! Veers coherence between them, by circulant embedding (2-D FFTs; no Cholesky factor), then
-//! each series by an inverse FFT (rustfft's scalar planner, so that every machine runs the same
-//! plan), stored as f32.
+//! Veers coherence between them, by circulant embedding (2-D FFTs in f64 by rustfft's scalar
+//! planner; no Cholesky factor), then each series by an inverse FFT in f32 (its rounding, about
+//! 1e-6 of the series' RMS, is that of the f32 storage) by rustfft's planner, which takes its
+//! AVX plans where the processor has AVX and FMA (1.5–2 times faster than the scalar plan),
+//! stored as f32.
 //!
 //! **Random numbers.** `rand_chacha::ChaCha8Rng::seed_from_u64(seed)`, whose stream is the
-//! same on every machine, one `next_u64` per phase, φ = 2π·(x ≫ 11)·2⁻⁵³: first the coarse
-//! grid's lines, then the fine grid's, each in the order `synthesis::synthesize` states. No
-//! thread-local or OS randomness: the same [`TurbulenceSpec`] gives a bit-identical field on
-//! the same build.
+//! same on every machine, six phases of ten bits from each `next_u64` (`synthesis::Phases`):
+//! first the coarse grid's lines, then the fine grid's, each in the order
+//! `synthesis::synthesize` states. No thread-local or OS randomness: the same
+//! [`TurbulenceSpec`] gives a bit-identical field on the same build and on every machine with
+//! AVX and FMA (the same FFT plans and arithmetic; only the platform's `exp`, `sin`, `cos` could
+//! differ in a last bit, which the f32 storage almost always hides). A processor without them
+//! runs the scalar plan, whose f32 rounding moves stored values by an ulp (1e-7 of their RMS).
 //!
 //! **Sampling** ([`TurbulenceField::sample`]). Taylor's frozen turbulence: the field is
 //! advected with U_ref along its x axis, so the point p at time t reads the series at
@@ -93,10 +98,13 @@ pub const RECORD_RANGE: [f64; 2] = [60.0, 21_600.0];
 /// above the second all the fine grid's.
 pub const SPLIT: [f64; 2] = [0.002, 0.004];
 /// The coarse grid's spacing [m], its half widths across and in depth [nodes], its time step
-/// [s] (the nearest that divides the record).
+/// [s], which divides the record.
 pub const COARSE_SPACING: f64 = 8.0;
 pub const COARSE_HALF_NODES: [usize; 2] = [24, 10];
 pub const COARSE_DT: f64 = 10.0;
+/// Fine samples per coarse one.
+const COARSE_STEPS: usize = 40;
+const _: () = assert!(COARSE_STEPS as f64 * DT == COARSE_DT);
 /// The fine grid's spacing is the hubs' half distance over a whole number of cells near this
 /// [m].
 pub const FINE_SPACING_TARGET: f64 = 4.0;
@@ -120,7 +128,7 @@ pub struct TurbulenceSpec {
     /// The direction the field is carried along, from earth +x towards +y [rad]: the field's
     /// x axis. The field itself knows nothing of it; [`super::Flow`] samples it in that frame.
     pub direction: f64,
-    /// The record's length, the field's period [s]: a multiple of [`DT`] within
+    /// The record's length, the field's period [s]: a multiple of [`COARSE_DT`] within
     /// [`RECORD_RANGE`].
     pub record: f64,
     /// Each hub's distance across from the hubs' midpoint [m], > 0.
@@ -224,10 +232,10 @@ impl TurbulenceSpec {
             }
         }
         let [lo, hi] = RECORD_RANGE;
-        let steps = s.record / DT;
+        let steps = s.record / COARSE_DT;
         if !(s.record >= lo && s.record <= hi && steps == steps.round()) {
             return Err(format!(
-                "turbulence record must be a multiple of {DT} s from {lo} to {hi} s, got {} s",
+                "turbulence record must be a multiple of {COARSE_DT} s from {lo} to {hi} s, got {} s",
                 s.record
             ));
         }
@@ -259,7 +267,7 @@ impl TurbulenceField {
     /// Time step of the fine series [s].
     pub const DT: f64 = DT;
 
-    /// Generates the field for `spec` (tens of milliseconds in release for the hour).
+    /// Generates the field for `spec` (about 60 ms in release for the hour).
     pub fn generate(spec: &TurbulenceSpec) -> Result<Self, String> {
         spec.check()?;
         let u = spec.mean_speed;
@@ -292,13 +300,13 @@ impl TurbulenceField {
         let mut rng = ChaCha8Rng::seed_from_u64(spec.seed);
         let mut planner = FftPlannerScalar::new();
         let [cy, cz] = COARSE_HALF_NODES;
-        let coarse_samples = (period / COARSE_DT).ceil() as usize;
+        let coarse_samples = samples / COARSE_STEPS;
         let mut coarse = Grid::zeros(
             2 * cy + 1,
             2 * cz + 1,
             COARSE_SPACING,
             coarse_samples,
-            period / coarse_samples as f64,
+            COARSE_DT,
         );
         let clip_coarse = synthesis::synthesize(
             &mut coarse,

@@ -28,6 +28,8 @@ pub(super) const IDENTITY_COHERENCE: f64 = 1e-4;
 /// The largest negative part of a circulant embedding's eigenvalues, relative to their sum,
 /// left to be set to zero.
 pub(super) const EMBEDDING_TOLERANCE: f64 = 1e-3;
+/// Lines whose coefficients are written to the series together.
+const BLOCK: usize = 64;
 
 /// The smallest n' ≥ n whose only prime factors are 2, 3 and 5: sizes rustfft transforms fast.
 fn smooth_size(n: usize) -> usize {
@@ -59,6 +61,8 @@ pub(super) struct Embedding {
 pub(super) struct Torus {
     my: usize,
     mz: usize,
+    /// The distance of each torus node from node (0, 0) over the torus [spacings], [z][y].
+    distance: Vec<f64>,
     fy: Arc<dyn Fft<f64>>,
     fz: Arc<dyn Fft<f64>>,
     a: Vec<Complex<f64>>,
@@ -73,9 +77,16 @@ impl Torus {
         let len = fy
             .get_inplace_scratch_len()
             .max(fz.get_inplace_scratch_len());
+        let distance = (0..my * mz)
+            .map(|i| {
+                let (iy, iz) = (i % my, i / my);
+                (iy.min(my - iy) as f64).hypot(iz.min(mz - iz) as f64)
+            })
+            .collect();
         Torus {
             my,
             mz,
+            distance,
             fy,
             fz,
             a: vec![Complex::new(0.0, 0.0); my * mz],
@@ -100,7 +111,7 @@ impl Torus {
 /// Synthesises `grid`'s series: line k = 1 … amp.len() − 1 with amplitude `amp[k]` (the
 /// √(S_k·Δf/2) of a lone node; 0: the grid carries no such line) and coherence decay
 /// `decay·k` per metre between nodes; each series then scaled so that its variance over the
-/// record is exactly `variance`. The phases are drawn from `rng` line by line, u, v, w, and
+/// record is exactly `variance`. The phases ([`Phases`]) are drawn from `rng` line by line, u, v, w, and
 /// within a component node by node (or torus node by torus node, z outer, y inner). Returns
 /// the largest negative part of an embedding that was set to zero.
 pub(super) fn synthesize(
@@ -119,55 +130,76 @@ pub(super) fn synthesize(
             amp.len() - 1
         ));
     }
-    let unit = UnitPhasors::new();
+    let mut phases = Phases::new(rng);
     let (ny, nz, spacing) = (grid.ny, grid.nz, grid.spacing);
-    // Series (node j, component c) keeps its coefficients X(k) as f32 pairs in its own stretch
-    // of the output, data[j·3N + c·N + 2(k − 1)…], until its FFT replaces them by the series
-    // (no second array, whose first touch by the OS cost more than the arithmetic). Its energy
-    // Σ|X_k|² is summed on the way: by Parseval the series' mean square is 2·Σ|X_k|².
-    let mut energy = vec![0.0; 3 * nodes];
-    let data = &mut grid.data;
-    let mut put = |j: usize, c: usize, k: usize, x: Complex<f64>| {
-        let (re, im) = (x.re as f32, x.im as f32);
-        let at = j * 3 * n + c * n + 2 * (k - 1);
-        data[at] = re;
-        data[at + 1] = im;
-        energy[j * 3 + c] += (re as f64).powi(2) + (im as f64).powi(2);
-    };
+    // Series s = 3·node + component keeps its coefficients X(k) as f32 pairs in its own stretch
+    // of the output, data[s·N + 2(k − 1)…], until its FFT replaces them by the series (no second
+    // array, whose first touch by the OS cost more than the arithmetic). They are made line by
+    // line for all series, and written BLOCK lines at a time, so that each series' stretch is
+    // touched once per block, not once per line. Each series' energy Σ|X_k|² is summed on the
+    // way: by Parseval its mean square is 2·Σ|X_k|².
+    let series = 3 * nodes;
+    let mut energy = vec![0.0; series];
+    let mut block = vec![Complex::<f32>::new(0.0, 0.0); BLOCK * series];
     let mut tori: Vec<Torus> = Vec::new();
     let mut worst_clipped = 0.0f64;
-    for (k, &a) in amp.iter().enumerate().skip(1) {
-        if a <= 0.0 {
-            continue;
-        }
-        let d = decay * k as f64;
-        if (-d * spacing).exp() < IDENTITY_COHERENCE {
+    let lines = amp.len().saturating_sub(1);
+    for first in (1..=lines).step_by(BLOCK) {
+        let count = BLOCK.min(lines + 1 - first);
+        for row in 0..count {
+            let k = first + row;
+            let a = amp[k];
+            if a <= 0.0 {
+                block[row * series..(row + 1) * series].fill(Complex::new(0.0, 0.0));
+                continue;
+            }
+            let out = &mut block[row * series..(row + 1) * series];
+            let mut put = |j: usize, c: usize, x: Complex<f64>| {
+                out[3 * j + c] = Complex::new(x.re as f32, x.im as f32);
+            };
+            let d = decay * k as f64;
+            if (-d * spacing).exp() < IDENTITY_COHERENCE {
+                for c in 0..3 {
+                    for j in 0..nodes {
+                        put(j, c, phases.next() * a);
+                    }
+                }
+                continue;
+            }
+            let e = embed([ny, nz], spacing, d, planner, &mut tori);
+            worst_clipped = worst_clipped.max(e.clipped);
+            let t = tori
+                .iter_mut()
+                .find(|t| t.my == e.my && t.mz == e.mz)
+                .expect("embed made this torus");
             for c in 0..3 {
-                for j in 0..nodes {
-                    put(j, c, k, unit.at(rng.next_u64() >> 11) * a);
+                for (z, root) in t.a.iter_mut().zip(&e.root) {
+                    *z = phases.next() * *root;
+                }
+                t.transform();
+                for iz in 0..nz {
+                    for iy in 0..ny {
+                        put(iz * ny + iy, c, t.b[iy * t.mz + iz] * a);
+                    }
                 }
             }
-            continue;
         }
-        let e = embed([ny, nz], spacing, d, planner, &mut tori);
-        worst_clipped = worst_clipped.max(e.clipped);
-        let t = tori
-            .iter_mut()
-            .find(|t| t.my == e.my && t.mz == e.mz)
-            .expect("embed made this torus");
-        for c in 0..3 {
-            for (z, root) in t.a.iter_mut().zip(&e.root) {
-                *z = unit.at(rng.next_u64() >> 11) * *root;
-            }
-            t.transform();
-            for iz in 0..nz {
-                for iy in 0..ny {
-                    put(iz * ny + iy, c, k, t.b[iy * t.mz + iz] * a);
-                }
+        // Row by row: each row is read in order, and the few cache lines of every series'
+        // stretch it writes stay cached from one row to the next.
+        for row in 0..count {
+            let at = 2 * (first - 1 + row);
+            for ((s, e), x) in energy
+                .iter_mut()
+                .enumerate()
+                .zip(&block[row * series..(row + 1) * series])
+            {
+                grid.data[s * n + at] = x.re;
+                grid.data[s * n + at + 1] = x.im;
+                *e += (x.re as f64).powi(2) + (x.im as f64).powi(2);
             }
         }
     }
-    to_series(grid, &energy, variance, planner);
+    to_series(grid, &energy, variance);
     Ok(worst_clipped)
 }
 
@@ -194,13 +226,9 @@ pub(super) fn embed(
             .iter_mut()
             .find(|t| t.my == my && t.mz == mz)
             .expect("just made");
-        for iz in 0..mz {
-            let dz = iz.min(mz - iz) as f64;
-            for iy in 0..my {
-                let dy = iy.min(my - iy) as f64;
-                let r = spacing * dy.hypot(dz);
-                t.a[iz * my + iy] = Complex::new((-d * r).exp(), 0.0);
-            }
+        let ds = d * spacing;
+        for (z, r) in t.a.iter_mut().zip(&t.distance) {
+            *z = Complex::new((-ds * r).exp(), 0.0);
         }
         t.transform();
         let m = (my * mz) as f64;
@@ -228,21 +256,18 @@ pub(super) fn embed(
 /// scaled to `variance` over the record. Two real series per complex inverse FFT: x_a + i x_b
 /// from A + iB on the lines and conj(A) + i conj(B) on their mirrors (lines 0 and N/2 zero):
 /// nodes are taken two at a time, (u, v) of each and the w of both.
-fn to_series(grid: &mut Grid, energy: &[f64], variance: f64, planner: &mut FftPlannerScalar<f64>) {
+fn to_series(grid: &mut Grid, energy: &[f64], variance: f64) {
     let n = grid.samples;
     let nodes = grid.nodes();
     let lines = n / 2; // lines 1 … lines − 1 can be present
-    let fft = planner.plan_fft_inverse(n);
-    let mut scratch = vec![Complex::new(0.0, 0.0); fft.get_inplace_scratch_len()];
-    let mut bufs = [
-        vec![Complex::new(0.0, 0.0); n],
-        vec![Complex::new(0.0, 0.0); n],
-        vec![Complex::new(0.0, 0.0); n],
-    ];
+    let fft = rustfft::FftPlanner::<f32>::new().plan_fft_inverse(n);
+    let mut scratch = vec![Complex::<f32>::new(0.0, 0.0); fft.get_inplace_scratch_len()];
+    let zero = Complex::<f32>::new(0.0, 0.0);
+    let mut bufs = [vec![zero; n], vec![zero; n], vec![zero; n]];
     let sigma = variance.max(0.0).sqrt();
     let scale = |e: f64| {
         if e > 0.0 {
-            sigma / (2.0 * e).sqrt()
+            (sigma / (2.0 * e).sqrt()) as f32
         } else {
             0.0
         }
@@ -250,68 +275,84 @@ fn to_series(grid: &mut Grid, energy: &[f64], variance: f64, planner: &mut FftPl
     let data = &mut grid.data;
     for j in (0..nodes).step_by(2) {
         let second = j + 1 < nodes;
-        // (series a, series b) of each buffer, as (node, component); None: no series.
+        // (series a, series b) of each buffer, as 3·node + component; None: no series.
         let pairs = [
-            ((j, 0), Some((j, 1))),
-            ((j, 2), second.then_some((j + 1, 2))),
-            ((j + 1, 0), Some((j + 1, 1))),
+            (3 * j, Some(3 * j + 1)),
+            (3 * j + 2, second.then_some(3 * j + 5)),
+            (3 * j + 3, Some(3 * j + 4)),
         ];
         let used = if second { 3 } else { 2 };
         for (buf, &(a, b)) in bufs.iter_mut().zip(&pairs).take(used) {
-            let coefficient = |(node, c): (usize, usize), k: usize| {
-                let at = node * 3 * n + c * n + 2 * (k - 1);
-                Complex::new(data[at] as f64, data[at + 1] as f64)
-            };
+            let xa = &data[a * n..][..2 * (lines - 1)];
+            let xb = b.map(|b| &data[b * n..][..2 * (lines - 1)]);
             for k in 1..lines {
-                let x = coefficient(a, k);
-                let y = b.map_or(Complex::new(0.0, 0.0), |b| coefficient(b, k));
-                buf[k] = Complex::new(x.re - y.im, x.im + y.re);
-                buf[n - k] = Complex::new(x.re + y.im, y.re - x.im);
+                let (ar, ai) = (xa[2 * k - 2], xa[2 * k - 1]);
+                let (br, bi) = xb.map_or((0.0, 0.0), |x| (x[2 * k - 2], x[2 * k - 1]));
+                buf[k] = Complex::new(ar - bi, ai + br);
+                buf[n - k] = Complex::new(ar + bi, br - ai);
             }
-            buf[0] = Complex::new(0.0, 0.0);
-            buf[lines] = Complex::new(0.0, 0.0);
+            buf[0] = zero;
+            buf[lines] = zero;
             // An odd N leaves two bins between the lines and their mirrors.
-            buf[n - lines] = Complex::new(0.0, 0.0);
+            buf[n - lines] = zero;
             fft.process_with_scratch(buf, &mut scratch);
         }
         for (buf, &(a, b)) in bufs.iter().zip(&pairs).take(used) {
-            let ga = scale(energy[a.0 * 3 + a.1]);
-            for (i, z) in buf.iter().enumerate() {
-                data[(a.0 * n + i) * 3 + a.1] = (z.re * ga) as f32;
+            let (node, c) = (a / 3, a % 3);
+            let ga = scale(energy[a]);
+            let out = &mut data[node * 3 * n..][..3 * n];
+            for (d, z) in out.chunks_exact_mut(3).zip(buf.iter()) {
+                d[c] = z.re * ga;
             }
             if let Some(b) = b {
-                let gb = scale(energy[b.0 * 3 + b.1]);
-                for (i, z) in buf.iter().enumerate() {
-                    data[(b.0 * n + i) * 3 + b.1] = (z.im * gb) as f32;
+                let (node, c) = (b / 3, b % 3);
+                let gb = scale(energy[b]);
+                let out = &mut data[node * 3 * n..][..3 * n];
+                for (d, z) in out.chunks_exact_mut(3).zip(buf.iter()) {
+                    d[c] = z.im * gb;
                 }
             }
         }
     }
 }
 
-/// e^(iφ) for the phases φ = 2π·m·2⁻⁵³ of 53-bit integers m, without a sine and cosine per
-/// phase: the top 10 bits of m pick one of 1024 phasors tabulated with libm, the remaining 43
-/// bits (φ below 2π/1024) rotate it by a Taylor series that is exact to 1e-19. Within 1e-15 of
-/// `Complex::from_polar(1, φ)`, whose phase near 2π is itself rounded to 8.9e-16.
-pub(super) struct UnitPhasors([Complex<f64>; 1 << PHASOR_BITS]);
+/// The random phasors e^(iφ): six phases from each `next_u64` of the stream, ten bits each from
+/// the lowest up (the top four bits unused), φ = 2π·j/1024 from a table. A phase uniform on
+/// 1024 points has E[e^(iφ)] = 0 and independent phases E[e^(iφ)e^(−iφ')] = 0 exactly, which is
+/// all the synthesis asks of them; against 53-bit phases through a sine and a cosine this takes
+/// a fifth of the stream and no arithmetic.
+pub(super) struct Phases<'a> {
+    rng: &'a mut ChaCha8Rng,
+    table: Vec<Complex<f64>>,
+    word: u64,
+    left: u32,
+}
 
-const PHASOR_BITS: u32 = 10;
+pub(super) const PHASE_BITS: u32 = 10;
+const PHASES_PER_WORD: u32 = 64 / PHASE_BITS;
 
-impl UnitPhasors {
-    pub fn new() -> Self {
-        UnitPhasors(std::array::from_fn(|j| {
-            Complex::from_polar(1.0, TAU * j as f64 / (1 << PHASOR_BITS) as f64)
-        }))
+impl<'a> Phases<'a> {
+    pub fn new(rng: &'a mut ChaCha8Rng) -> Self {
+        let n = 1usize << PHASE_BITS;
+        Phases {
+            rng,
+            table: (0..n)
+                .map(|j| Complex::from_polar(1.0, TAU * j as f64 / n as f64))
+                .collect(),
+            word: 0,
+            left: 0,
+        }
     }
 
     #[inline]
-    pub fn at(&self, m: u64) -> Complex<f64> {
-        let low_bits = 53 - PHASOR_BITS;
-        let coarse = self.0[(m >> low_bits) as usize];
-        let x = TAU * ((m & ((1 << low_bits) - 1)) as f64 * (1.0 / (1u64 << 53) as f64));
-        let x2 = x * x;
-        let sin = x * (1.0 - x2 * (1.0 / 6.0) * (1.0 - x2 * (1.0 / 20.0)));
-        let cos = 1.0 - x2 * 0.5 * (1.0 - x2 * (1.0 / 12.0) * (1.0 - x2 * (1.0 / 30.0)));
-        coarse * Complex::new(cos, sin)
+    pub fn next(&mut self) -> Complex<f64> {
+        if self.left == 0 {
+            self.word = self.rng.next_u64();
+            self.left = PHASES_PER_WORD;
+        }
+        let j = (self.word & ((1 << PHASE_BITS) - 1)) as usize;
+        self.word >>= PHASE_BITS;
+        self.left -= 1;
+        self.table[j]
     }
 }

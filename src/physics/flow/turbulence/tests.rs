@@ -1,4 +1,4 @@
-use super::synthesis::{UnitPhasors, EMBEDDING_TOLERANCE};
+use super::synthesis::{Phases, EMBEDDING_TOLERANCE, PHASE_BITS};
 use super::*;
 use rand_chacha::rand_core::Rng;
 use rustfft::num_complex::Complex;
@@ -126,24 +126,31 @@ fn same_seed_same_field_other_seed_other_field() {
 }
 
 #[test]
-fn tabulated_phasors_match_libm() {
-    let unit = UnitPhasors::new();
+fn the_phases_are_uniform_and_independent() {
     let mut rng = ChaCha8Rng::seed_from_u64(7);
-    let ms = (0..100_000).map(|_| rng.next_u64() >> 11).chain([
-        0,
-        1,
-        (1 << 43) - 1,
-        1 << 43,
-        (1 << 53) - 1,
-    ]);
-    let worst = ms
-        .map(|m| {
-            let phi = TAU * (m as f64 * (1.0 / (1u64 << 53) as f64));
-            (unit.at(m) - Complex::from_polar(1.0, phi)).norm()
-        })
-        .fold(0.0, f64::max);
-    println!("tabulated phasors against libm: worst difference {worst:.1e}");
-    assert!(worst < 2e-15, "{worst}");
+    let mut phases = Phases::new(&mut rng);
+    let n = 1 << PHASE_BITS;
+    let draws = 600 * n;
+    let mut count = vec![0usize; n];
+    let (mut sum, mut lag) = (Complex::new(0.0, 0.0), Complex::new(0.0, 0.0));
+    let mut last = phases.next();
+    for _ in 0..draws {
+        let z = phases.next();
+        let j = ((z.arg().rem_euclid(TAU)) * n as f64 / TAU).round() as usize % n;
+        count[j] += 1;
+        sum += z;
+        lag += z * last.conj();
+        last = z;
+    }
+    let (lo, hi) = (count.iter().min().unwrap(), count.iter().max().unwrap());
+    let scale = (draws as f64).sqrt();
+    println!(
+        "counts per phase {lo}–{hi} (600 expected), |mean| {:.2}/√n, |lag-1 mean| {:.2}/√n",
+        sum.norm() / scale,
+        lag.norm() / scale
+    );
+    assert!(*lo > 600 - 5 * 25 && *hi < 600 + 5 * 25);
+    assert!(sum.norm() < 5.0 * scale && lag.norm() < 5.0 * scale);
 }
 
 #[test]
@@ -171,7 +178,7 @@ fn phase_stream_is_pinned() {
     }
 }
 
-const PINNED_FIELD: [f32; 3] = [-0.045984514, -0.006227826, 0.03732564];
+const PINNED_FIELD: [f32; 3] = [-0.009902238, -0.03585171, -0.021813696];
 
 #[test]
 fn the_embeddings_keep_the_coherence() {
