@@ -40,11 +40,18 @@ def test_closed_loop_holds_75_m_in_turbulence(fmu_path):
     )
     assert np.all(np.abs(depth - 75.0) <= 5.0)
     # The controller works for it: the fills move, and (pump_rate 0) they are its command at
-    # every communication point, t = 0 included, where the start's 0.15 m below depth_ref
+    # every communication point, t = 0 included. Without the turbulence run-in (which the
+    # controller spends at work too), t = 0 is the static start, whose 0.15 m below depth_ref
     # already asks for air (the static start itself is solved with the start fills, 0.5).
     assert fill.max() - fill.min() > 0.05
     assert np.array_equal(r["fill_fore_actual"], r["control_command"])
-    assert r["fill_fore_actual"][0] < 0.5
+    at_start = simulate_fmu(
+        str(fmu_path),
+        stop_time=0.0,
+        start_values={"depth_control": True, "turbulence_intensity": 0.10, "turbulence_run_in": 0.0},
+        output=["fill_fore_actual"],
+    )
+    assert at_start["fill_fore_actual"][0] < 0.5
     # Open loop in the same turbulence, the turbine leaves the band.
     open_loop = simulate_fmu(
         str(fmu_path),
