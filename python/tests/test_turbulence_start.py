@@ -13,6 +13,8 @@ import numpy as np
 import pytest
 from fmpy import simulate_fmu
 
+from conftest import LOG, expect_error
+
 SEEDS = range(1, 9)
 STEP = 0.25
 FIVE_S = int(5 / STEP)
@@ -69,3 +71,13 @@ def test_a_record_as_long_as_the_run_has_the_mean_current_as_its_mean(fmu_path):
         hour = run(fmu_path, 1200.0, turbulence_seed=seed, **probes)
         drift = float(np.mean(hour["probe_u_0"][:-1])) / 1.6 - 1
         print(f"seed {seed}, one-hour record: the same 20 minutes' mean 150 m aside {drift:+.4f} of flow_speed")
+
+
+def test_a_record_that_is_not_whole_coarse_steps_is_refused(new_slave, vr, log_categories):
+    slave = new_slave("odd_record")
+    slave.setupExperiment(startTime=0.0)
+    slave.setReal([vr["turbulence_intensity"], vr["turbulence_record"]], [0.1, 1205.0])
+    slave.enterInitializationMode()
+    before = len(LOG)
+    expect_error(slave.exitInitializationMode, "odd_record", log_categories)
+    assert any("turbulence_record" in r.message and "10 s" in r.message for r in LOG[before:])

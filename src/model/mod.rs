@@ -458,8 +458,9 @@ impl Simulation {
     /// the start time, the fluctuations faded in as sin² over the first half: the run starts
     /// with the body, cable, rotors and controller in motion with the flow they met, not
     /// balanced for a mean flow that no instant has. Rotors balanced in the flow of t = 0 alone
-    /// still left power jumps of up to 128 kW in the first 5 s at TI 10 %, from the body's surge
-    /// under the thrust of that instant.
+    /// still left a change of power over the first 5 s up to 2.4 times the run's 99th
+    /// percentile of 5 s changes (seeds 1–8 at TI 10 %), from the body's surge under the thrust
+    /// of that instant. A measured current profile holds its first time through the run-in.
     fn run_in(&mut self) -> Result<(), String> {
         let span = self.p.parameters.turbulence_run_in;
         if self.flow.turbulence().is_none() || span <= 0.0 {

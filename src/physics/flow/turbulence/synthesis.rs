@@ -24,7 +24,7 @@ use std::sync::Arc;
 /// Below this coherence of the nearest nodes a line's coherence matrix is taken as the
 /// identity: one independent phase per node. Against 1e-8 the stored values of the former
 /// 8 m grid moved by at most 1.3e-6 of the mean speed (their RMS is 0.058).
-pub(super) const IDENTITY_COHERENCE: f64 = 1e-4;
+const IDENTITY_COHERENCE: f64 = 1e-4;
 /// The largest negative part of a circulant embedding's eigenvalues, relative to their sum,
 /// left to be set to zero.
 pub(super) const EMBEDDING_TOLERANCE: f64 = 1e-3;
@@ -50,7 +50,7 @@ fn smooth_size(n: usize) -> usize {
 
 /// The torus a line with coherence decay `decay` [1/m] is embedded in, the square roots of its
 /// eigenvalues over M laid out [kz][ky], and the negative part set to zero (relative).
-pub(super) struct Embedding {
+struct Embedding {
     pub my: usize,
     pub mz: usize,
     root: Vec<f64>,
@@ -58,7 +58,7 @@ pub(super) struct Embedding {
 }
 
 /// 2-D FFTs on tori of one size, with their buffers.
-pub(super) struct Torus {
+struct Torus {
     my: usize,
     mz: usize,
     /// The distance of each torus node from node (0, 0) over the torus [spacings], [z][y].
@@ -206,7 +206,7 @@ pub(super) fn synthesize(
 /// The circulant embedding of coherence decay `d` [1/m] on a grid of `nodes` (across, in
 /// depth) `spacing` apart: the smallest torus (among padding by 0, ½, 1, 2 and 4 reaches 1/d
 /// each side) whose negative eigenvalues stay within [`EMBEDDING_TOLERANCE`], else the largest.
-pub(super) fn embed(
+fn embed(
     [ny, nz]: [usize; 2],
     spacing: f64,
     d: f64,
