@@ -74,28 +74,33 @@ impl Grid {
     /// the grid a point takes the nearest edge's values.
     #[inline(always)]
     pub fn locate(&self, gy: f64, gz: f64) -> Place {
-        let (iy, fy, _) = hold(gy * self.inv_spacing, self.ny - 1);
-        let (iz, fz, _) = hold(gz * self.inv_spacing, self.nz - 1);
-        Place {
-            node: iz * self.ny + iy,
-            fy,
-            fz,
-            weight: 1.0,
-        }
+        self.held(gy, gz).0
     }
 
     /// As [`Grid::locate`], with a weight that falls linearly from 1 at the edge to 0 one
     /// spacing outside it, so that the grid's contribution fades out continuously.
     #[inline(always)]
     pub fn locate_tapered(&self, gy: f64, gz: f64) -> Place {
+        let (place, [oy, oz]) = self.held(gy, gz);
+        Place {
+            weight: (1.0 - oy).max(0.0) * (1.0 - oz).max(0.0),
+            ..place
+        }
+    }
+
+    /// The held place of (gy, gz) and how far outside the grid it was across and in depth
+    /// [spacings].
+    #[inline(always)]
+    fn held(&self, gy: f64, gz: f64) -> (Place, [f64; 2]) {
         let (iy, fy, oy) = hold(gy * self.inv_spacing, self.ny - 1);
         let (iz, fz, oz) = hold(gz * self.inv_spacing, self.nz - 1);
-        Place {
+        let place = Place {
             node: iz * self.ny + iy,
             fy,
             fz,
-            weight: (1.0 - oy).max(0.0) * (1.0 - oz).max(0.0),
-        }
+            weight: 1.0,
+        };
+        (place, [oy, oz])
     }
 
     /// The series' value at `place` and series time `tau` [s] (any real; the series is
