@@ -89,7 +89,7 @@ pub fn coherence(
 }
 
 /// The field's spectrum, coherence and independence of its components, which the statistics
-/// above measure; its other properties are tested in `turbulence.rs`.
+/// above measure; its other properties are tested in `turbulence/tests.rs`.
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -35,7 +35,7 @@
 //!
 //! **Random numbers.** Only the phases are random: `rand_chacha::ChaCha8Rng::seed_from_u64(
 //! seed)`, one `next_u64` per component in ascending wavenumber, φ_n = 2π·(x ≫ 11)·2⁻⁵³ ∈
-//! [0, 2π), as `turbulence.rs` draws them. The same [`WaveSpec`] gives a bit-identical sea.
+//! [0, 2π). The same [`WaveSpec`] gives a bit-identical sea.
 //!
 //! **Kinematics.** Airy's finite-depth solution (Dean & Dalrymple, *Water Wave Mechanics for
 //! Engineers and Scientists*, 1991, ch. 3–4; DNV-RP-C205 §3.2.2), summed over the components
