@@ -5,6 +5,7 @@ import math
 
 import numpy as np
 import pytest
+from scipy.spatial.transform import Rotation
 
 from conftest import advance
 
@@ -77,21 +78,6 @@ def test_a_probe_upstream_reads_the_sheared_current(new_slave, vr):
     assert v == 0.0 and w == 0.0
 
 
-def rot_x(a):
-    c, s = math.cos(a), math.sin(a)
-    return np.array([[1, 0, 0], [0, c, -s], [0, s, c]])
-
-
-def rot_y(a):
-    c, s = math.cos(a), math.sin(a)
-    return np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]])
-
-
-def rot_z(a):
-    c, s = math.cos(a), math.sin(a)
-    return np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])
-
-
 def test_probes_report_the_water_the_turbine_meets(new_slave, vr):
     """A probe put at the hub reads the hub's speed, in a turned, turbulent current, at every
     communication point: the probes sample the one field the turbine's parts sample."""
@@ -105,7 +91,8 @@ def test_probes_report_the_water_the_turbine_meets(new_slave, vr):
         # roll (docs/physics.md, "Frames and signs").
         x, y, depth, yaw, pitch, roll = slave.getReal(body)
         speed = slave.getReal([vr["hub_flow_speed_1"]])[0]
-        hub = np.array([x, y, depth]) + rot_z(math.pi + yaw) @ rot_y(pitch) @ rot_x(roll) @ np.array([3.0, 19.1, 0.57])
+        body_to_earth = Rotation.from_euler("ZYX", [math.pi + yaw, pitch, roll])
+        hub = np.array([x, y, depth]) + body_to_earth.apply([3.0, 19.1, 0.57])
         slave.setReal(where, list(hub))
         u, v, w = slave.getReal(velocity)
         assert math.sqrt(u * u + v * v + w * w) == pytest.approx(speed, rel=1e-6)
