@@ -44,6 +44,7 @@ pub use testing::Options;
 use crate::design::Design;
 use crate::physics::body::frames;
 use crate::physics::body::hull::Hull;
+use crate::physics::body::kinematics::BodyMotion;
 use crate::physics::body::mass::{DryBody, MassProperties};
 use crate::physics::body::rigid_body::{self, gyroscopic_moment, BodyState, BodyVector};
 use crate::physics::body::tank::BallastTank;
@@ -138,6 +139,8 @@ struct AssemblyScratch {
     /// sampled once per solver step at its middle for all four RK4 stages: the points move
     /// millimetres in a step, and the field's own time step is 0.25 s.
     body_water: Vec<Vector3<f64>>,
+    /// The water at each rotor's points at a sub-step's end (`Rotor::sample_water`).
+    rotor_water: [Vec<Vector3<f64>>; 2],
     /// The tests' switches of what is included.
     #[cfg(feature = "testing")]
     options: Options,
@@ -376,6 +379,9 @@ impl Simulation {
             body_water: Vec::with_capacity(
                 constants.hull.drag_points().count() + constants.wing.points().len(),
             ),
+            rotor_water: rotors
+                .each_ref()
+                .map(|r| Vec::with_capacity(r.water_points())),
             #[cfg(feature = "testing")]
             options: Options::ALL,
         };
@@ -695,14 +701,35 @@ impl Simulation {
             }
             let body = BodyState::from_vector(&self.x.body);
             self.x.wake_clock += dt;
-            if self.x.wake_clock >= self.p.parameters.wake_interval * (1.0 - 1e-9) && rotors_on {
+            if rotors_on {
+                let wake_due = self.x.wake_clock >= self.p.parameters.wake_interval * (1.0 - 1e-9);
+                // The wake update and the loads at the sub-step's end read one sample of the
+                // water at the rotors' points.
                 let motion = loads::motion(&self.flow, end, &body);
-                for r in &mut self.rotors {
-                    r.update_wake(&motion, self.x.wake_clock);
+                let mut now = [RotorLoads::default(); 2];
+                for ((r, water), l) in self
+                    .rotors
+                    .iter_mut()
+                    .zip(&mut self.m.rotor_water)
+                    .zip(&mut now)
+                {
+                    r.sample_water(&motion, water);
+                    let at = BodyMotion {
+                        held_water: Some(water),
+                        ..motion
+                    };
+                    if wake_due {
+                        r.update_wake(&at, self.x.wake_clock);
+                    }
+                    *l = r.loads(&at);
                 }
-                self.x.wake_clock = 0.0;
+                if wake_due {
+                    self.x.wake_clock = 0.0;
+                }
+                self.m.rotor_loads_now = Some(now);
+            } else {
+                self.m.rotor_loads_now = Some(self.rotor_loads(end, &body));
             }
-            self.m.rotor_loads_now = Some(self.rotor_loads(end, &body));
         }
         self.check_step(h, n)?;
         self.x.time += h;

@@ -227,7 +227,14 @@ impl Rotor {
     /// settled for it: the rotor after a long run in this motion. Brent's method over the
     /// tip-speed ratio 0.5…40 of the hub's axial inflow; a rotor without inflow stands still.
     pub fn balance(&mut self, motion: &BodyMotion) {
-        let v = -motion.relative_water(&self.p.hub).0.x;
+        // Every trial reads the same water: sampled once.
+        let mut water = Vec::with_capacity(self.water_points());
+        self.sample_water(motion, &mut water);
+        let motion = &BodyMotion {
+            held_water: Some(&water),
+            ..*motion
+        };
+        let v = -self.hub_flow(motion).x;
         let tip = self.p.geometry.tip;
         let mut excess = |omega: f64| {
             self.x.speed = omega;
@@ -262,27 +269,69 @@ impl Rotor {
         }
     }
 
-    /// Calls `f` with each element's index, data and inflow.
+    /// The points this rotor samples the water at: its hub, then every element of every blade,
+    /// blade-major. [`Rotor::sample_water`] fills a buffer of this length.
+    pub fn water_points(&self) -> usize {
+        1 + self.x.wake.len()
+    }
+
+    /// Samples the undisturbed water (earth frame) at this rotor's points at its present
+    /// azimuth, in [`Rotor::water_points`]' order, into `out`: passed back as the
+    /// [`BodyMotion::held_water`] of the same motion, a wake update and the loads at one
+    /// instant read the field once.
+    pub fn sample_water(&self, motion: &BodyMotion, out: &mut Vec<Vector3<f64>>) {
+        out.clear();
+        out.push(motion.water(&self.p.hub));
+        for k in 0..self.p.geometry.blades {
+            let radial = self.radial(k);
+            out.extend(
+                self.p
+                    .blade
+                    .iter()
+                    .map(|e| motion.water(&(self.p.hub + radial * e.radius))),
+            );
+        }
+    }
+
+    /// The radial unit vector of blade `k` in the rotor plane (y–z of the body).
+    #[inline]
+    fn radial(&self, k: usize) -> Vector3<f64> {
+        let b = self.p.geometry.blades;
+        let psi = self.x.azimuth + 2.0 * PI * k as f64 / b as f64;
+        Vector3::new(0.0, self.p.sense * psi.sin(), -psi.cos())
+    }
+
+    /// The water's velocity relative to the hub, body frame: the held sample if the motion
+    /// holds this rotor's.
+    #[inline]
+    fn hub_flow(&self, motion: &BodyMotion) -> Vector3<f64> {
+        debug_assert!(motion
+            .held_water
+            .is_none_or(|w| w.len() == self.water_points()));
+        motion.relative_water_at(0, &self.p.hub).0
+    }
+
+    /// Calls `f` with each element's index, data and inflow, for the relative flow
+    /// `hub_flow` at the hub ([`Rotor::hub_flow`]).
     fn each_element(
         &self,
         motion: &BodyMotion,
+        hub_flow: &Vector3<f64>,
         mut f: impl FnMut(usize, usize, &BladeElement, &ElementInflow),
     ) {
         let axis = Vector3::x() * self.p.sense;
         let downstream = -Vector3::x();
-        let b = self.p.geometry.blades;
+        let n = self.p.blade.len();
         // The downwind side of the disc: where the water crossing the disc goes.
-        let (hub_flow, _) = motion.relative_water(&self.p.hub);
         let across = Vector3::new(0.0, hub_flow.y, hub_flow.z);
         let across = across / across.norm().max(1e-12);
-        for k in 0..b {
-            let psi = self.x.azimuth + 2.0 * PI * k as f64 / b as f64;
-            // Radial unit vector of blade k in the rotor plane (y–z of the body).
-            let radial = Vector3::new(0.0, self.p.sense * psi.sin(), -psi.cos());
+        for k in 0..self.p.geometry.blades {
+            let radial = self.radial(k);
             let moving = axis.cross(&radial);
             for (i, e) in self.p.blade.iter().enumerate() {
+                let j = k * n + i;
                 let at = self.p.hub + radial * e.radius;
-                let (u, earth) = motion.relative_water(&at);
+                let (u, earth) = motion.relative_water_at(1 + j, &at);
                 let u = u - moving * (self.x.speed * e.radius);
                 let inflow = ElementInflow {
                     at,
@@ -292,14 +341,14 @@ impl Rotor {
                     cos_downwind: radial.dot(&across),
                     wet: earth.z > 0.0,
                 };
-                f(k, k * self.p.blade.len() + i, e, &inflow);
+                f(k, j, e, &inflow);
             }
         }
     }
 
-    /// The hub's misalignment with the relative flow [rad].
-    fn misalignment(&self, motion: &BodyMotion) -> f64 {
-        let (u, _) = motion.relative_water(&self.p.hub);
+    /// The hub's misalignment with the relative flow `hub_flow` there [rad].
+    fn misalignment(hub_flow: &Vector3<f64>) -> f64 {
+        let u = hub_flow;
         (u.y.hypot(u.z)).atan2((-u.x).max(0.0))
     }
 
@@ -316,7 +365,8 @@ impl Rotor {
         let pitch = self.x.pitch;
         let mut phi = std::mem::take(&mut self.x.phi);
         let mut slope = std::mem::take(&mut self.x.slope);
-        self.each_element(motion, |_, j, e, f| {
+        let hub_flow = self.hub_flow(motion);
+        self.each_element(motion, &hub_flow, |_, j, e, f| {
             if !f.wet {
                 out(j, Vector2::zeros());
                 return;
@@ -409,10 +459,11 @@ impl Rotor {
         let hub = self.p.geometry.hub;
         let mut out = RotorLoads::default();
         let mut weights = 0.0;
-        let skew = dynamic_wake::Skew::new(self.misalignment(motion), self.x.a_mean);
+        let hub_flow = self.hub_flow(motion);
+        let skew = dynamic_wake::Skew::new(Rotor::misalignment(&hub_flow), self.x.a_mean);
         let tip = self.p.geometry.tip;
         let pitch = self.x.pitch;
-        self.each_element(motion, |k, j, e, f| {
+        self.each_element(motion, &hub_flow, |k, j, e, f| {
             if !f.wet {
                 return;
             }

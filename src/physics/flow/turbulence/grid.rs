@@ -21,6 +21,8 @@ pub(super) struct Grid {
     pub samples: usize,
     pub dt: f64,
     inv_dt: f64,
+    inv_samples: f64,
+    /// The series, then one padding value for [`Grid::value`]'s four-lane reads.
     pub data: Vec<f32>,
 }
 
@@ -38,12 +40,12 @@ pub(super) struct Place {
 /// and the fraction in it, and how far outside `g` was [spacings]. NaN stays NaN in the
 /// fraction (and casts to cell 0).
 #[inline(always)]
-fn hold(g: f64, cells: usize) -> (usize, f64, f64) {
-    let len = cells as f64;
+fn hold(g: f64, cells: i64, len: f64) -> (usize, f64, f64) {
     let m = g.clamp(0.0, len);
-    let i = (m as usize).min(cells - 1);
+    // Signed: a cast the processor does in one instruction, where usize's takes several.
+    let i = (m as i64).min(cells - 1);
     let outside = (-g).max(g - len).max(0.0);
-    (i, m - i as f64, outside)
+    (i as usize, m - i as f64, outside)
 }
 
 impl Grid {
@@ -57,7 +59,8 @@ impl Grid {
             samples,
             dt,
             inv_dt: 1.0 / dt,
-            data: vec![0.0; ny * nz * samples * 3],
+            inv_samples: 1.0 / samples as f64,
+            data: vec![0.0; ny * nz * samples * 3 + 1],
         }
     }
 
@@ -92,8 +95,9 @@ impl Grid {
     /// [spacings].
     #[inline(always)]
     fn held(&self, gy: f64, gz: f64) -> (Place, [f64; 2]) {
-        let (iy, fy, oy) = hold(gy * self.inv_spacing, self.ny - 1);
-        let (iz, fz, oz) = hold(gz * self.inv_spacing, self.nz - 1);
+        let (cy, cz) = (self.ny as i64 - 1, self.nz as i64 - 1);
+        let (iy, fy, oy) = hold(gy * self.inv_spacing, cy, cy as f64);
+        let (iz, fz, oz) = hold(gz * self.inv_spacing, cz, cz as f64);
         let place = Place {
             node: iz * self.ny + iy,
             fy,
@@ -110,7 +114,7 @@ impl Grid {
         let s = tau * self.inv_dt;
         let fl = floor_i64(s);
         let ft = s - fl as f64; // exact; NaN for non-finite input
-        let n0 = fl.rem_euclid(self.samples as i64) as usize;
+        let n0 = self.wrap(fl, s);
         let n1 = if n0 + 1 == self.samples { 0 } else { n0 + 1 };
         // In f32, the storage's precision: the weights' rounding (6e-8) is far below it.
         let (fy, fz, ft) = (place.fy as f32, place.fz as f32, ft as f32);
@@ -121,16 +125,54 @@ impl Grid {
             (m + self.ny, (1.0 - fy) * fz),
             (m + self.ny + 1, fy * fz),
         ];
-        let mut out = [0f32; 3];
+        // Every index below is at most the last corner's at the later sample: one check of
+        // that one (true for every place `held` makes) bounds them all.
+        let last = ((m + self.ny + 1) * self.samples + n0.max(n1)) * 3 + 3;
+        if last >= self.data.len() {
+            return [0.0; 3];
+        }
+        // Four lanes, the three components and the next value, which the weights carry along
+        // unused: one vector load per sample instead of three scalar ones.
+        let mut out = [0f32; 4];
         for (node, w) in corners {
             let base = node * self.samples;
-            let a = &self.data[(base + n0) * 3..][..3];
-            let b = &self.data[(base + n1) * 3..][..3];
-            for c in 0..3 {
+            // SAFETY: base + n ≤ the last index's sample, so its four values are in `data`.
+            let (a, b) = unsafe { (self.quad((base + n0) * 3), self.quad((base + n1) * 3)) };
+            for c in 0..4 {
                 out[c] += w * (a[c] + ft * (b[c] - a[c]));
             }
         }
-        out.map(|v| v as f64 * place.weight)
+        let k = place.weight;
+        [out[0] as f64 * k, out[1] as f64 * k, out[2] as f64 * k]
+    }
+
+    /// Sample number `fl` (≈ `s`) taken into 0..samples, periodically, without a division.
+    #[inline(always)]
+    fn wrap(&self, fl: i64, s: f64) -> usize {
+        let n = self.samples as i64;
+        let mut r = fl.wrapping_sub(floor_i64(s * self.inv_samples).wrapping_mul(n));
+        // The product's rounding can put r one period out either way.
+        if r < 0 {
+            r += n;
+        } else if r >= n {
+            r -= n;
+        }
+        // Only a non-finite time, whose fraction is NaN already, can still be out.
+        if (0..n).contains(&r) {
+            r as usize
+        } else {
+            0
+        }
+    }
+
+    /// The four values from `i` on (the last one's fourth is the padding).
+    ///
+    /// # Safety
+    /// `i + 3 < self.data.len()`.
+    #[inline(always)]
+    unsafe fn quad(&self, i: usize) -> [f32; 4] {
+        // SAFETY: the caller's bound; an unaligned read of four f32.
+        unsafe { std::ptr::read_unaligned(self.data.as_ptr().add(i) as *const [f32; 4]) }
     }
 
     /// Component `c` of node `node` at sample `n`.

@@ -64,7 +64,8 @@ fn the_layout_puts_the_hubs_on_fine_nodes_and_covers_the_turbine() {
     assert_eq!((cy, cz, cs, cn, cdt), (49, 21, 8.0, 360, 10.0));
     let corner = fld.node_position(Part::Coarse, 0, 0, &CENTRE);
     assert_eq!(corner, Vector2::new(-192.0, ZC - 80.0));
-    assert_eq!(fld.bytes(), (17 * 7 * 14_400 + 49 * 21 * 360) * 3 * 4);
+    // The series and one padding value per grid.
+    assert_eq!(fld.bytes(), ((17 * 7 * 14_400 + 49 * 21 * 360) * 3 + 2) * 4);
     println!("{fld:?}");
 }
 
