@@ -12,6 +12,7 @@ pub mod controller;
 pub mod flow;
 pub mod integrator;
 pub mod mooring;
+pub mod numeric;
 pub mod polar;
 pub mod rotor;
 #[cfg(test)]

@@ -9,6 +9,8 @@
 //! `alpha_deg,cl,cd,cm`; then one row per angle, strictly increasing from -180 to +180 deg,
 //! with equal values at both ends (the table is periodic).
 
+use crate::physics::numeric::floor;
+
 const HEADER: &str = "alpha_deg,cl,cd,cm";
 /// Tolerance on the end angles and on the uniform-spacing test [deg].
 const ANGLE_TOLERANCE_DEG: f64 = 1e-9;
@@ -227,17 +229,38 @@ impl Polar {
     /// linearly interpolated. Does not allocate. A non-finite angle gives non-finite coefficients.
     #[inline]
     pub fn coefficients(&self, alpha_rad: f64) -> (f64, f64, f64) {
+        let (i, t) = self.locate(alpha_rad);
+        let lerp = |v: &[f64]| v[i] + t * (v[i + 1] - v[i]);
+        (lerp(&self.cl), lerp(&self.cd), lerp(&self.cm))
+    }
+
+    /// `(cl, cd)` of [`Polar::coefficients`], for the blade elements, which have no use for cm.
+    #[inline]
+    pub fn lift_drag(&self, alpha_rad: f64) -> (f64, f64) {
+        let (i, t) = self.locate(alpha_rad);
+        let lerp = |v: &[f64]| v[i] + t * (v[i + 1] - v[i]);
+        (lerp(&self.cl), lerp(&self.cd))
+    }
+
+    /// The row below `alpha_rad` (wrapped into [-pi, pi)) and the fraction towards the next.
+    #[inline(always)]
+    fn locate(&self, alpha_rad: f64) -> (usize, f64) {
         use std::f64::consts::{PI, TAU};
-        let mut a = alpha_rad - TAU * ((alpha_rad + PI) * (1.0 / TAU)).floor();
+        // Inside (-pi, pi) the wrap is the identity: the floor below is of a number in (0, 1).
+        let mut a = if alpha_rad.abs() < PI {
+            alpha_rad
+        } else {
+            alpha_rad - TAU * floor((alpha_rad + PI) * (1.0 / TAU))
+        };
         // Rounding can leave a hair outside [-pi, pi); the table spans it inclusive, so clamp.
         a = a.clamp(-PI, PI);
         let n = self.alpha.len();
-        let (i, t) = match self.inverse_step {
-            // Rows in steps: the index and the fraction without a division. `as usize`
-            // saturates (NaN gives 0); the min keeps i + 1 inside the table.
+        match self.inverse_step {
+            // Rows in steps: the index and the fraction without a division. x ≥ 0, and the
+            // cast saturates (NaN gives 0); the min keeps i + 1 inside the table.
             Some(inverse_step) => {
                 let x = (a + PI) * inverse_step;
-                let i = (x as usize).min(n - 2);
+                let i = (x as i64).min(n as i64 - 2) as usize;
                 (i, x - i as f64)
             }
             None => {
@@ -249,9 +272,7 @@ impl Polar {
                 let (a0, a1) = (self.alpha[i], self.alpha[i + 1]);
                 (i, (a - a0) / (a1 - a0))
             }
-        };
-        let lerp = |v: &[f64]| v[i] + t * (v[i + 1] - v[i]);
-        (lerp(&self.cl), lerp(&self.cd), lerp(&self.cm))
+        }
     }
 
     /// Number of rows of the table.
@@ -422,6 +443,12 @@ mod tests {
             assert!((just_below.0 - just_above.0).abs() < 1e-6);
             assert!((just_below.1 - just_above.1).abs() < 1e-6);
             assert!((just_below.2 - just_above.2).abs() < 1e-6);
+            // The blades' lift and drag are the same lookup's.
+            for k in -400..400 {
+                let a = k as f64 * 0.0251;
+                let (cl, cd, _) = polar.coefficients(a);
+                assert_eq!(polar.lift_drag(a), (cl, cd), "{a} rad");
+            }
         }
     }
 

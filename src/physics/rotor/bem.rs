@@ -29,17 +29,21 @@ pub struct ElementState {
 fn loss(g: &RotorGeometry, r: f64, sin_phi: f64) -> f64 {
     let b = g.blades as f64;
     let s = sin_phi.abs().max(1e-9);
-    let tip = (2.0 / PI)
-        * (-(b * (g.tip - r) / (2.0 * r * s)))
-            .exp()
-            .clamp(0.0, 1.0)
-            .acos();
-    let hub = (2.0 / PI)
-        * (-(b * (r - g.hub) / (2.0 * g.hub * s)))
-            .exp()
-            .clamp(0.0, 1.0)
-            .acos();
+    let tip = prandtl(b * (g.tip - r) / (2.0 * r * s));
+    let hub = prandtl(b * (r - g.hub) / (2.0 * g.hub * s));
     (tip * hub).max(1e-6)
+}
+
+/// One of Prandtl's factors, (2/π)·acos(e^(−f)).
+#[inline]
+fn prandtl(f: f64) -> f64 {
+    // From f = 40 on, e^(−f) < 4.3e-18, below 2^-55, where acos returns π/2 rounded (glibc
+    // returns it outright): the same number without the two calls, for the many elements far
+    // from the hub whose hub factor it is.
+    if f >= 40.0 {
+        return (2.0 / PI) * FRAC_PI_2;
+    }
+    (2.0 / PI) * (-f).exp().clamp(0.0, 1.0).acos()
 }
 
 /// Inductions and coefficients at inflow angle φ, and the residual.
@@ -289,6 +293,29 @@ mod tests {
     }
     fn rho() -> f64 {
         WATER_DENSITY
+    }
+
+    #[test]
+    fn prandtls_short_cut_is_the_formula_to_the_bit() {
+        let formula = |f: f64| (2.0 / PI) * (-f).exp().clamp(0.0, 1.0).acos();
+        for f in [
+            40.0,
+            40.000001,
+            41.0,
+            55.5,
+            100.0,
+            745.0,
+            1e4,
+            1e300,
+            f64::INFINITY,
+        ] {
+            assert_eq!(prandtl(f).to_bits(), formula(f).to_bits(), "f = {f}");
+        }
+        // Below the cut the formula itself.
+        for f in [0.0, 1e-3, 0.5, 3.0, 39.999] {
+            assert_eq!(prandtl(f).to_bits(), formula(f).to_bits(), "f = {f}");
+        }
+        assert!((prandtl(3.0) - 0.9683).abs() < 1e-4 && (prandtl(0.1) - 0.2800).abs() < 1e-4);
     }
 
     #[test]

@@ -74,8 +74,7 @@ impl BladeElement {
     /// Lift and drag coefficients at angle of attack `alpha` [rad], any value (wrapped).
     #[inline]
     pub fn coefficients(&self, alpha: f64) -> (f64, f64) {
-        let (cl, cd, _) = self.polar.coefficients(alpha);
-        (cl, cd)
+        self.polar.lift_drag(alpha)
     }
 }
 

@@ -1,12 +1,7 @@
 //! One stored part of the field: a regular grid of nodes in the field's cross-flow plane, each
 //! with the three components' periodic series, and its interpolation.
 
-/// ⌊x⌋ without a libm call (NaN gives 0, ±∞ saturate).
-#[inline(always)]
-pub(super) fn floor_i64(x: f64) -> i64 {
-    let i = x as i64;
-    i - ((i as f64) > x) as i64
-}
+use crate::physics::numeric::floor_i64;
 
 /// Nodes, spacing and series of one grid. Node (iy, iz) is number iz·ny + iy; the three
 /// components of a node are stored side by side for each sample,
