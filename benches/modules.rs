@@ -89,6 +89,7 @@ fn rotor(flow: &Flow) -> Rotor {
         efficiency: d.generator.efficiency,
         lag_rate: d.generator.lag_rate,
         water_density: d.water.density,
+        rated: None,
     });
     r.balance(&motion(flow, 0.0));
     r

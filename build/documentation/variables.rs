@@ -364,7 +364,9 @@ fn group_of(v: &Variable) -> &'static str {
             _ if n.starts_with("cable_") => "par-cable",
             "pump_rate" | "depth_control" | "kp" | "ki" => "par-ballast",
             "internal_cable" | "initial_x" | "generator_control" => "par-coupling",
-            _ if n.starts_with("rotor_") || n.starts_with("blade_") => "par-rotors",
+            _ if n.starts_with("rotor_") || n.starts_with("blade_") || n == "rated_power" => {
+                "par-rotors"
+            }
             _ => "par-other",
         },
         "output" => match n {

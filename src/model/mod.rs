@@ -54,6 +54,7 @@ use crate::physics::flow::waves::WaveSpec;
 use crate::physics::flow::Flow;
 use crate::physics::integrator::rk4;
 use crate::physics::mooring::cable::{Cable, CableParams, CableState};
+use crate::physics::rotor::rated_control::RatedControl;
 use crate::physics::rotor::{Rotor, RotorLoads, RotorParams};
 use crate::physics::wing::Wing;
 use nalgebra::{Matrix6, Vector3};
@@ -198,7 +199,23 @@ fn parts(files: Files, parameters: Parameters, inputs: &Inputs) -> Result<Parts,
         efficiency: design.generator.efficiency,
         lag_rate: design.generator.lag_rate,
         water_density: design.water.density,
+        rated: None,
     });
+    // One schedule for both: the rotors differ only in their sense and place.
+    let rotors = if parameters.generator_control == GeneratorControl::Rated {
+        let control = RatedControl::design(
+            &Rotor::new(rotors[0].clone()),
+            parameters.rated_power,
+            RATED_MAX_PITCH,
+        )?;
+        let control = Some(Arc::new(control));
+        rotors.map(|r| RotorParams {
+            rated: control.clone(),
+            ..r
+        })
+    } else {
+        rotors
+    };
     let cable = CableParams::new(
         design.cable_properties(parameters.cable_length),
         parameters.cable_segments,
@@ -690,8 +707,12 @@ impl Simulation {
                 // The pitch actuators move over the sub-step; the loads held over it were
                 // those of the pitch at its start, and the wake and the loads at its end see
                 // the new pitch.
+                // Rated control pitches both rotors alike, on their mean speed: pitch apart,
+                // the rotor in the stronger flow would shed thrust and the pair yaw away.
                 let rate = self.p.parameters.blade_pitch_rate;
-                for (r, command) in self.rotors.iter_mut().zip(self.inputs.blade_pitches()) {
+                let speed = 0.5 * (self.rotors[0].speed() + self.rotors[1].speed());
+                for (r, input) in self.rotors.iter_mut().zip(self.inputs.blade_pitches()) {
+                    let command = r.rated_pitch_command(speed, dt).unwrap_or(input);
                     r.advance_pitch(command, rate, dt);
                 }
             }
@@ -737,6 +758,9 @@ impl Simulation {
         Ok(())
     }
 }
+
+/// The rated control's highest pitch [rad]: feathered.
+const RATED_MAX_PITCH: f64 = std::f64::consts::FRAC_PI_2;
 
 /// The run-in's communication step [s].
 const RUN_IN_STEP: f64 = 0.1;

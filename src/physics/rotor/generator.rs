@@ -4,7 +4,7 @@
 //! K = ½ρπR⁵·Cp,max/λ*³ with Cp,max 0.55 and λ* 10.14, α = 700 1/s, efficiency 0.98). The lag
 //! (1.4 ms at the seed's α) is integrated exactly over the step, whatever its length, together
 //! with the spin (see [`Rotor::advance_spin`]). With the generators external, the torque is an
-//! input.
+//! input; with rated control (`rated_control`) the law holds the rated power above its speed.
 
 use super::{Rotor, RotorLoads};
 use std::f64::consts::PI;
@@ -56,10 +56,22 @@ impl Rotor {
                 (-1.0 + (1.0 + 4.0 * c * b).sqrt()) / (2.0 * c)
             }
         };
-        let next = b.signum() * root(b.abs());
+        let mut next = b.signum() * root(b.abs());
+        // Past the rated speed the law holds the power: ω' = b − d/ω', d = (1 − e)·dt·Q_r·ω_r/J,
+        // whose larger root meets the law's at ω_r.
+        if let Some(r) = self.p.rated.as_deref().filter(|r| next > r.speed) {
+            let d = (1.0 - e) * dt * r.torque * r.speed / self.p.inertia;
+            let disc = b * b - 4.0 * d;
+            if disc >= 0.0 {
+                next = (0.5 * (b + disc.sqrt())).max(r.speed);
+            }
+        }
         self.x.azimuth = (self.x.azimuth + 0.5 * dt * (self.x.speed + next)).rem_euclid(2.0 * PI);
-        self.x.generator_torque =
-            e * self.x.generator_torque + (1.0 - e) * self.p.gain * next * next.abs();
+        let relaxed = match self.p.rated {
+            None => (1.0 - e) * self.p.gain * next * next.abs(),
+            Some(_) => (1.0 - e) * self.torque_law(next),
+        };
+        self.x.generator_torque = e * self.x.generator_torque + relaxed;
         self.x.speed = next;
     }
 }

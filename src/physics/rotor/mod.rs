@@ -19,6 +19,7 @@ pub mod bem;
 pub mod blade;
 pub mod dynamic_wake;
 pub mod generator;
+pub mod rated_control;
 #[cfg(test)]
 mod tests;
 
@@ -61,6 +62,9 @@ pub struct RotorParams {
     pub lag_rate: f64,
     /// [kg/m³]
     pub water_density: f64,
+    /// The rated-power controller (`generator_control` 3), shared by the copies of a run;
+    /// none: the law alone, the pitch as commanded.
+    pub rated: Option<Arc<rated_control::RatedControl>>,
 }
 
 /// What a rotor carries from one step to the next.
@@ -84,6 +88,8 @@ pub struct RotorState {
     slope: Vec<f64>,
     /// The disc's mean axial induction at the last wake update.
     a_mean: f64,
+    /// The rated control's integral part of the pitch command [rad] (0 without it).
+    pitch_integral: f64,
 }
 
 impl RotorState {
@@ -154,6 +160,7 @@ impl Rotor {
             phi: vec![0.3; n],
             slope: vec![0.0; n],
             a_mean: 0.0,
+            pitch_integral: 0.0,
         };
         Self::with_state(p, state).expect("a state of the rotor's own element count")
     }
@@ -234,11 +241,15 @@ impl Rotor {
             held_water: Some(&water),
             ..*motion
         };
+        // Rated control finds its pitch below, from the blades at rest.
+        if self.p.rated.is_some() {
+            self.x.pitch = 0.0;
+        }
         let v = -self.hub_flow(motion).x;
         let tip = self.p.geometry.tip;
         let mut excess = |omega: f64| {
             self.x.speed = omega;
-            self.x.generator_torque = self.p.gain * omega * omega;
+            self.x.generator_torque = self.torque_law(omega);
             self.settle_wake(motion);
             let l = self.loads(motion);
             l.hydro_torque - l.generator_torque
@@ -257,8 +268,9 @@ impl Rotor {
             }
         };
         self.x.speed = omega;
-        self.x.generator_torque = self.p.gain * omega * omega;
+        self.x.generator_torque = self.torque_law(omega);
         self.settle_wake(motion);
+        self.balance_rated(motion);
     }
 
     pub fn spin(&self) -> Spin {

@@ -19,7 +19,7 @@ fn tip() -> f64 {
 fn rho() -> f64 {
     WATER_DENSITY
 }
-fn seed_gain() -> f64 {
+pub(super) fn seed_gain() -> f64 {
     torque_gain(WATER_DENSITY, ROTOR.tip, 0.55, 10.14)
 }
 fn lag_rate() -> f64 {
@@ -38,7 +38,7 @@ fn motion(flow: &Flow) -> BodyMotion<'_> {
     }
 }
 
-fn rotor(sense: f64, gain: f64) -> Rotor {
+pub(super) fn rotor(sense: f64, gain: f64) -> Rotor {
     Rotor::new(RotorParams {
         blade: blade(15).unwrap().into(),
         geometry: g(),
@@ -49,6 +49,7 @@ fn rotor(sense: f64, gain: f64) -> Rotor {
         efficiency: 0.98,
         lag_rate: lag_rate(),
         water_density: rho(),
+        rated: None,
     })
 }
 
