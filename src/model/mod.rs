@@ -711,8 +711,9 @@ impl Simulation {
                 // the rotor in the stronger flow would shed thrust and the pair yaw away.
                 let rate = self.p.parameters.blade_pitch_rate;
                 let speed = 0.5 * (self.rotors[0].speed() + self.rotors[1].speed());
+                let pitch = 0.5 * (self.rotors[0].pitch() + self.rotors[1].pitch());
                 for (r, input) in self.rotors.iter_mut().zip(self.inputs.blade_pitches()) {
-                    let command = r.rated_pitch_command(speed, dt).unwrap_or(input);
+                    let command = r.rated_pitch_command(speed, pitch, dt).unwrap_or(input);
                     r.advance_pitch(command, rate, dt);
                 }
             }

@@ -165,11 +165,12 @@ impl Rotor {
     }
 
     /// The rated control's pitch command after `dt` [s] of the speed `speed` [rad/s], its
-    /// integral advanced; none without rated control.
-    pub fn rated_pitch_command(&mut self, speed: f64, dt: f64) -> Option<f64> {
+    /// integral advanced, with the gains of the pitch `pitch` [rad]; none without rated
+    /// control.
+    pub fn rated_pitch_command(&mut self, speed: f64, pitch: f64, dt: f64) -> Option<f64> {
         let r = self.p.rated.as_deref()?;
         let error = speed - r.speed;
-        let (kp, ki) = r.gains(self.x.pitch);
+        let (kp, ki) = r.gains(pitch);
         let integral = (self.x.pitch_integral + ki * error * dt).clamp(0.0, r.max_pitch);
         self.x.pitch_integral = integral;
         Some((kp * error + integral).clamp(0.0, r.max_pitch))
@@ -211,6 +212,16 @@ impl Rotor {
         self.x.generator_torque = r.torque;
         self.x.pitch_integral = pitch;
         self.settle_wake(motion);
+    }
+
+    /// With rated control, the blades at `pitch` with the integral that commands it, and the
+    /// wake settled for them in `motion`: the start both rotors share.
+    pub fn hold_rated_pitch(&mut self, pitch: f64, motion: &BodyMotion) {
+        if self.p.rated.is_some() && pitch != self.x.pitch {
+            self.x.pitch = pitch;
+            self.x.pitch_integral = pitch;
+            self.settle_wake(motion);
+        }
     }
 
     /// The hydrodynamic torque [N m] of this rotor at rest in a uniform `current` [m/s] along
