@@ -13,6 +13,8 @@
 //! - `loads.rs`: the sum of the parts' loads on the body;
 //! - `limits.rs`: the sub-step the rotors need, and the checks that end a step which diverged
 //!   or hit the seabed;
+//! - `linearize.rs`: the continuous equations behind the step at any state, and the linear
+//!   model about the static start ([`Linearization`]), an offline tool that may allocate;
 //! - `outputs.rs`: what an engineer reads off the run, [`Outputs`];
 //! - `state.rs`: what an FMU state stores, [`SimulationState`], and the restore from it;
 //! - `static_start.rs`: the static equilibrium the run starts from;
@@ -26,6 +28,7 @@ mod design_parameters;
 mod interface;
 mod layout;
 mod limits;
+mod linearize;
 mod loads;
 mod outputs;
 mod state;
@@ -36,6 +39,7 @@ mod testing;
 pub use crate::physics::flow::profile::CurrentProfile;
 pub use design_parameters::{values as design_values, DesignValue, Origin};
 pub use interface::{DesignParameter, GeneratorControl, Inputs, Parameters, DESIGN_PARAMETERS};
+pub use linearize::{LinearModel, Linearization, INPUTS as LINEAR_INPUTS};
 pub use outputs::{Outputs, RotorOutputs, CABLE_SHAPE_POINTS, PROBES};
 pub use state::SimulationState;
 #[cfg(feature = "testing")]

@@ -1,5 +1,5 @@
 //! Project tasks: `cargo xtask fmu | setup | demo | test | stress | bench | paper | sweep |
-//! calibrate | reference`.
+//! calibrate | reference | linearize`.
 //!
 //! Everything that a developer or CI runs goes through here, so a fresh machine needs nothing but
 //! `cargo xtask test` (or `cargo xtask demo`).
@@ -8,6 +8,7 @@ mod bench;
 mod calibrate;
 mod demo;
 mod fmu;
+mod linearize;
 mod paper;
 mod reference;
 mod setup;
@@ -52,6 +53,11 @@ commands:
           paper's cases (scipy least_squares, the cases on a Dask LocalCluster, --workers N);
           by default designs/paper_fit.calibration.toml, which rewrites designs/paper_fit.toml,
           and the report target/calibrate/report.md. --config FILE, --output FILE; `calibrate
+          --help` says more
+  linearize
+          the turbine trimmed at its static equilibrium for NAME=VALUE start values and
+          linearized there: target/linearize/linear_model.json and .mat (--out DIR) with A, B,
+          C, D, the operating point and the eigenvalues (docs/linear_models.md); `linearize
           --help` says more";
 
 fn main() -> ExitCode {
@@ -67,6 +73,7 @@ fn main() -> ExitCode {
         Some("reference") => reference::run(&args[1..]),
         Some("sweep") => sweep::run(&args[1..]),
         Some("calibrate") => calibrate::run(&args[1..]),
+        Some("linearize") => linearize::run(&args[1..]),
         Some("-h" | "--help" | "help") => {
             println!("{USAGE}");
             Ok(())

@@ -393,6 +393,31 @@ impl Cable {
         }
     }
 
+    /// Puts the nodes at `pos` moving at `vel` (anchor first, top last): a linearization's
+    /// perturbed state.
+    pub fn set_motion(&mut self, pos: &[Vector3<f64>], vel: &[Vector3<f64>]) {
+        self.x.pos.copy_from_slice(pos);
+        self.x.vel.copy_from_slice(vel);
+    }
+
+    /// The free nodes' accelerations at the present state with the flow sampled now, into
+    /// `out` by node (anchor and top left alone): the continuous equations that the sub-steps
+    /// integrate, each node's force through its mass with the normal and tangential added
+    /// mass, the seabed's damper on a node below the seabed.
+    pub fn accelerations(&mut self, flow: &Flow, t: f64, out: &mut [Vector3<f64>]) {
+        self.evaluate(flow, t);
+        let seabed_rate = self.p.props.seabed_damping * self.p.props.diameter * self.p.l0;
+        for (i, a) in out.iter_mut().enumerate().take(self.segments()).skip(1) {
+            let tangent = self.m.tangent[i];
+            let mut f = self.m.force[i];
+            if self.x.pos[i].z > self.p.seabed_depth {
+                f.z -= seabed_rate * self.x.vel[i].z;
+            }
+            let ft = tangent * f.dot(&tangent);
+            *a = (f - ft) / self.p.mass_normal + ft / self.p.mass_tangential;
+        }
+    }
+
     /// Advances the free nodes over `h` while the top node moves in a straight line from
     /// `top_start` to `top_end`, in linearly implicit Euler sub-steps no longer than
     /// [`IMPLICIT_SUBSTEP`]: the axial stiffness and damping, the sag's geometric stiffness and

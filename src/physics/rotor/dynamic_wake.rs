@@ -77,6 +77,26 @@ impl WakeElement {
     }
 }
 
+/// Øye's filters as differential equations, the form a linearization takes. With
+/// z = W_int − k·W_qs the quasi-steady value's rate leaves the first filter,
+///
+///   τ1·ż = (1 − k)·W_qs − z,     τ2·Ẇ = z + k·W_qs − W,
+///
+/// and W_int = z + k·W_qs follows the quasi-steady value at once by its share k (as
+/// [`WakeElement::advance_by`] passes it in the limit of short intervals). Returns (ż, Ẇ).
+pub fn rates(
+    z: Vector2<f64>,
+    w: Vector2<f64>,
+    w_qs: Vector2<f64>,
+    tau1: f64,
+    tau2: f64,
+) -> (Vector2<f64>, Vector2<f64>) {
+    (
+        (w_qs * (1.0 - OYE_K) - z) / tau1,
+        (z + w_qs * OYE_K - w) / tau2,
+    )
+}
+
 /// Glauert's skewed wake for misalignment `gamma` [rad] and mean induction `a_mean`: the
 /// disc's part of the factor on the axial induction, formed once per disc.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -145,6 +165,52 @@ mod tests {
         let mut e = WakeElement::settled(Vector2::new(-0.4, 0.02));
         e.advance(0.1, Vector2::new(-0.4, 0.02), t1, t2);
         assert_eq!(e, WakeElement::settled(Vector2::new(-0.4, 0.02)));
+    }
+
+    #[test]
+    fn the_differential_form_is_the_limit_of_the_update() {
+        // The step response of the ODEs (RK4 at 1 ms) against the update at 0.3 s, the FMU's
+        // interval, and at 0.01 s: the update converges on the ODEs' solution.
+        let (t1, t2) = (6.0, 1.2);
+        let (from, to) = (Vector2::new(-0.5, 0.01), Vector2::new(-0.8, 0.02));
+        let (mut z, mut w) = (from * (1.0 - OYE_K), from);
+        let h = 1e-3;
+        let mut ode = Vec::new();
+        for i in 1..=6000 {
+            let f = |z: Vector2<f64>, w: Vector2<f64>| rates(z, w, to, t1, t2);
+            let (k1z, k1w) = f(z, w);
+            let (k2z, k2w) = f(z + k1z * (0.5 * h), w + k1w * (0.5 * h));
+            let (k3z, k3w) = f(z + k2z * (0.5 * h), w + k2w * (0.5 * h));
+            let (k4z, k4w) = f(z + k3z * h, w + k3w * h);
+            z += (k1z + k2z * 2.0 + k3z * 2.0 + k4z) * (h / 6.0);
+            w += (k1w + k2w * 2.0 + k3w * 2.0 + k4w) * (h / 6.0);
+            if i % 300 == 0 {
+                ode.push(w);
+            }
+        }
+        // At rest on the quasi-steady value, the rates vanish.
+        let (dz, dw) = rates(from * (1.0 - OYE_K), from, from, t1, t2);
+        assert!(dz.norm() < 1e-15 && dw.norm() < 1e-15);
+        let update = |dt: f64| {
+            let mut e = WakeElement::settled(from);
+            let per = (0.3 / dt).round() as usize;
+            (0..ode.len() * per)
+                .filter_map(|i| {
+                    e.advance(dt, to, t1, t2);
+                    ((i + 1) % per == 0).then_some(e.induced)
+                })
+                .collect::<Vec<_>>()
+        };
+        let gap = |u: &[Vector2<f64>]| {
+            u.iter()
+                .zip(&ode)
+                .map(|(a, b)| (a - b).norm())
+                .fold(0.0, f64::max)
+        };
+        let (coarse, fine) = (gap(&update(0.3)), gap(&update(0.01)));
+        let size = (to - from).norm();
+        assert!(coarse < 0.05 * size, "0.3 s: {coarse}");
+        assert!(fine < 0.002 * size && fine < 0.1 * coarse, "0.01 s: {fine}");
     }
 
     #[test]

@@ -403,6 +403,64 @@ impl Rotor {
         self.m.targets = targets;
     }
 
+    /// Sets the spin rate relative to the body, in the rotor's own sense [rad/s]: a
+    /// linearization's perturbed state.
+    pub fn set_speed(&mut self, speed: f64) {
+        self.x.speed = speed;
+    }
+
+    /// The spin's acceleration under the hydrodynamic torque `hydro_torque` against the
+    /// generator's present torque [rad/s²], and the generator torque's rate under its lag
+    /// towards the law K·ω|ω| [N m/s]: the continuous equations that
+    /// [`Rotor::advance_spin`] integrates.
+    pub fn spin_rates(&self, hydro_torque: f64) -> (f64, f64) {
+        let w = self.x.speed;
+        (
+            (hydro_torque - self.x.generator_torque) / self.p.inertia,
+            self.p.lag_rate * (self.p.gain * w * w.abs() - self.x.generator_torque),
+        )
+    }
+
+    /// Each element's wake in the continuous form of Øye's filters ([`dynamic_wake::rates`]):
+    /// z = W_int − k·W_qs with the quasi-steady value of the last update, and W.
+    pub fn wake_filters(&self) -> impl Iterator<Item = (Vector2<f64>, Vector2<f64>)> + '_ {
+        self.x.wake.iter().map(|e| {
+            (
+                e.intermediate - e.quasi_steady * dynamic_wake::OYE_K,
+                e.induced,
+            )
+        })
+    }
+
+    /// Puts every element's wake in the continuous filters' state (`z`, `w`) at `motion` and
+    /// writes their rates to `dz`, `dw`: the quasi-steady solution for the present motion
+    /// becomes the last update's (so W_int = z + k·W_qs, and an update from here steps on
+    /// from this state), with the disc's mean induction and τ1, τ2 of that solution.
+    pub fn set_wake_filters(
+        &mut self,
+        motion: &BodyMotion,
+        z: &[Vector2<f64>],
+        w: &[Vector2<f64>],
+        dz: &mut [Vector2<f64>],
+        dw: &mut [Vector2<f64>],
+    ) {
+        let mut targets = std::mem::take(&mut self.m.targets);
+        let (a_mean, v0) = self.quasi_steady(motion, true, |j, w| targets[j] = w);
+        self.x.a_mean = a_mean;
+        let n = self.p.blade.len();
+        let tau1 = dynamic_wake::tau1(a_mean, self.p.geometry.tip, v0);
+        for (j, target) in targets.iter().enumerate() {
+            let tau2 = dynamic_wake::tau2(tau1, self.p.blade[j % n].radius / self.p.geometry.tip);
+            self.x.wake[j] = WakeElement {
+                intermediate: z[j] + target * dynamic_wake::OYE_K,
+                induced: w[j],
+                quasi_steady: *target,
+            };
+            (dz[j], dw[j]) = dynamic_wake::rates(z[j], w[j], *target, tau1, tau2);
+        }
+        self.m.targets = targets;
+    }
+
     /// Loads at the present spin, azimuth and induction: no iteration.
     pub fn loads(&self, motion: &BodyMotion) -> RotorLoads {
         let downstream = -Vector3::x();
