@@ -18,6 +18,7 @@ use dual_rotor_oct::model::{GeneratorControl, LinearModel, Linearization, Simula
 use matrw::{MatFile, MatVariable, MatlabType, NumericArray};
 use nalgebra::{Complex, DMatrix};
 use serde_json::{json, Map, Value};
+use std::ffi::OsString;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -34,7 +35,12 @@ blade_pitch_1, blade_pitch_2. generator_control is 2 (external: the torques are 
 given, the torques starting at the internal law's; with generator_control=1 the law and its lag
 are in the model and the torque inputs do nothing, as in the FMU. Refused, since they have no
 steady operating point or no linearization: turbulence, waves, a current profile file, an
-external cable, depth_control=true (close the loop on the model instead), pump_rate > 0.";
+external cable, depth_control=true (close the loop on the model instead), pump_rate > 0.
+
+`cargo xtask linearize --report`: setup + fmu, then python/linear_models.py: the default
+models (external torques, and the internal law), their modes, the paper's PI depth loop closed
+on them (margins, closed-loop poles) and a small step of each input against the FMU, printed as
+the Markdown of docs/linear_models.md's tables.";
 
 /// The outputs left out of C and D: the probes sample the water at the probe inputs' points
 /// and the sea's elevation and the controller's values are not of this model.
@@ -46,6 +52,11 @@ pub fn run(args: &[String]) -> Result {
     if args.iter().any(|a| a == "-h" || a == "--help") {
         println!("{HELP}");
         return Ok(());
+    }
+    if args.first().map(String::as_str) == Some("--report") {
+        // setup + fmu, then the default models' modes, depth loop and steps against the FMU.
+        let out = target_dir().join("linear_models");
+        return crate::python_on_fmu("linear_models.py", [OsString::from("--out"), out.into()]);
     }
     if cfg!(debug_assertions) {
         return exec(

@@ -32,7 +32,7 @@ impl Needs {
             Needs::Developing => (
                 "python/requirements.txt",
                 "import fmpy, numpy, matplotlib, pytest, moorpy, neuralfoil, libcosimpy, moordyn, \
-                 pythonfmu, dask.distributed, pyarrow, tqdm",
+                 pythonfmu, dask.distributed, pyarrow, tqdm, control",
                 "requirements.stamp",
             ),
         }
