@@ -30,15 +30,18 @@ import scipy.linalg
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 
 # The steps of each input: small against the operating point, large against the FMU's rounding.
+# The rotors leave the linear range soon (docs/linear_models.md): a blade pitch step of 1e-3 rad
+# already ends 14 % off the linear depth change at 600 s, one of 1e-2 rad reverses it, and a
+# torque step of 1 % ends 22 % off; the steps here are where the model holds.
 STEPS = {
     "flow_speed": 0.01,
     "fill_fore": 0.02,
     "fill_aft": 0.02,
     "fills": 0.02,  # both fills at once: the depth controller's input
-    "generator_torque_1": 0.01,  # times the operating torque
-    "generator_torque_2": 0.01,
-    "blade_pitch_1": 0.01,
-    "blade_pitch_2": 0.01,
+    "generator_torque_1": 0.001,  # times the operating torque
+    "generator_torque_2": 0.001,
+    "blade_pitch_1": 1e-4,
+    "blade_pitch_2": 1e-4,
 }
 WATCHED = ["depth", "pitch", "power", "cable_tension_top", "x", "rotor_speed_1"]
 
@@ -173,7 +176,10 @@ def depth_loop(model, kp=1.5, ki=1e-8):
     plant = control.ss(model["A"], b[:, None], model["C"][i_depth : i_depth + 1, :], [[d]])
     pi = control.ss([[0.0]], [[1.0]], [[ki]], [[kp]])
     loop = control.series(pi, plant)
-    gm, pm, wcg, wcp = control.margin(loop)
+    # Margins from the frequency response on a dense grid: the 490-state loop's transfer
+    # function polynomials overflow, its state-space response does not.
+    omega = np.logspace(-6, 2, 8000)
+    gm, pm, _, wcg, wcp, _ = control.stability_margins(control.frd(loop, omega))
     closed = control.feedback(loop, 1)
     poles = np.linalg.eigvals(closed.A)
     dc = control.dcgain(plant)
@@ -197,7 +203,7 @@ def modes_table(model, limit=40):
         re, im = m["eigenvalue"]
         period = f"{m['period']:.1f}" if m["period"] else "–"
         tau = f"{m['time_constant']:.2f}"
-        what = ", ".join(f"{k} {100 * v:.0f} %" for k, v in parts.items())
+        what = ", ".join(f"{k} {100 * v:.0f} %" for k, v in sorted(parts.items(), key=lambda kv: -kv[1]))
         rows.append(f"| {re:.4f} | {im:.4f} | {period} | {m['damping_ratio']:.3f} | {tau} | {what} |")
         if len(rows) >= limit:
             break
