@@ -177,9 +177,15 @@ def depth_loop(model, kp=1.5, ki=1e-8):
     pi = control.ss([[0.0]], [[1.0]], [[ki]], [[kp]])
     loop = control.series(pi, plant)
     # Margins from the frequency response on a dense grid: the 490-state loop's transfer
-    # function polynomials overflow, its state-space response does not.
-    omega = np.logspace(-6, 2, 8000)
-    gm, pm, _, wcg, wcp, _ = control.stability_margins(control.frd(loop, omega))
+    # function polynomials overflow. The plant's response through A's eigendecomposition,
+    # G(jw) = C·V·(jw − Λ)⁻¹·V⁻¹·b + d, costs O(n) a frequency.
+    omega = np.logspace(-6, 2, 20000)
+    lam, v = np.linalg.eig(model["A"])
+    cv = model["C"][i_depth, :] @ v
+    vb = np.linalg.solve(v, b)
+    g = np.array([np.sum(cv * vb / (1j * w - lam)) for w in omega]) + d
+    response = (kp + ki / (1j * omega)) * g
+    gm, pm, _, wcg, wcp, _ = control.stability_margins(control.frd(response, omega))
     closed = control.feedback(loop, 1)
     poles = np.linalg.eigvals(closed.A)
     dc = control.dcgain(plant)
