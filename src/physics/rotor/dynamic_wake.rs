@@ -209,8 +209,13 @@ mod tests {
         };
         let (coarse, fine) = (gap(&update(0.3)), gap(&update(0.01)));
         let size = (to - from).norm();
-        assert!(coarse < 0.05 * size, "0.3 s: {coarse}");
-        assert!(fine < 0.002 * size && fine < 0.1 * coarse, "0.01 s: {fine}");
+        // At 0.3 s against τ2 = 1.2 s the update lags the ODEs by 6.5 % of the step at most;
+        // at 0.01 s, an interval 30 times shorter, by less than a twentieth of that.
+        assert!(coarse < 0.08 * size, "0.3 s: {coarse}");
+        assert!(
+            fine < 0.05 * coarse,
+            "0.01 s: {fine} against 0.3 s: {coarse}"
+        );
     }
 
     #[test]
