@@ -124,6 +124,9 @@ impl Linearization {
                 "with pumps at a rate limit, which has no linearization: set pump_rate=0",
             );
         }
+        if p.generator_control == GeneratorControl::Rated {
+            return refuse("with rated control (its pitch loop and the law's cap are not in the equations): use generator_control internal or external and close the pitch loop on the model");
+        }
         if !p.start_at_equilibrium {
             return refuse("away from the static equilibrium: start_at_equilibrium must be true");
         }
@@ -495,5 +498,10 @@ mod tests {
             ..Parameters::default()
         });
         assert!(e.contains("pump_rate=0"), "{e}");
+        let e = refused(Parameters {
+            generator_control: GeneratorControl::Rated,
+            ..Parameters::default()
+        });
+        assert!(e.contains("rated control"), "{e}");
     }
 }
