@@ -180,6 +180,7 @@ pub fn run(args: &[String]) -> Result {
         "generator_control": match parameters.generator_control {
             GeneratorControl::Internal => "internal",
             GeneratorControl::External => "external",
+            GeneratorControl::Rated => "rated",
         },
         "design_file": design_file.as_ref().map(|p| p.display().to_string()).unwrap_or_default(),
         "parameters": start_values,
