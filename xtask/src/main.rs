@@ -25,13 +25,17 @@ pub type Result<T = ()> = std::result::Result<T, String>;
 const USAGE: &str = "usage: cargo xtask <command>
 
 commands:
-  fmu     build the release library and package target/fmu/DualRotorOCT.fmu
-  setup   install libclang if needed and create the Python venv .venv with everything
+  fmu     build the release library for linux64 (glibc 2.28 and later, linked by zig) and
+          win64 (Debian's rustc-web and mingw-w64; installed with apt-get as root) and package
+          target/fmu/DualRotorOCT.fmu; --linux64-only leaves win64 out
+  setup   install libclang, the win64 toolchain and wine64 if needed and create the Python
+          venv .venv with everything
   demo    the runtime venv (FMPy, NumPy, Matplotlib) + fmu, then the default scenario into
           target/demo/: the depth controller in 10 % turbulence, depth_ref 75 -> 65 m at 400 s.
           NAME=VALUE sets a start value, NAME=T:V,T:V an input from time T, --stop-time S,
           --out DIR; `demo --help` says more
-  test    setup + fmu, then cargo test --workspace and pytest python/tests
+  test    setup + fmu, then cargo test --workspace and pytest python/tests (the win64 DLL
+          under Wine among them)
   stress  fmu, then 1000 instance cycles of its binary under valgrind (no leak, no invalid
           access) and a 24-hour soak with turbulence (finite outputs, flat memory);
           installs valgrind if needed
@@ -57,8 +61,8 @@ commands:
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let result = match args.first().map(String::as_str) {
-        Some("fmu") => fmu::run().map(|path| println!("{}", path.display())),
-        Some("setup") => setup::run(setup::Needs::Developing),
+        Some("fmu") => fmu_task(&args[1..]),
+        Some("setup") => setup::everything(),
         Some("demo") => demo::run(&args[1..]),
         Some("test") => test::run(),
         Some("stress") => stress::run(),
@@ -80,6 +84,16 @@ fn main() -> ExitCode {
             ExitCode::FAILURE
         }
     }
+}
+
+/// `cargo xtask fmu [--linux64-only]`.
+fn fmu_task(args: &[String]) -> Result {
+    let binaries = match args {
+        [] => fmu::Binaries::Every,
+        [only] if only == "--linux64-only" => fmu::Binaries::Linux64,
+        _ => return Err(USAGE.to_string()),
+    };
+    fmu::run(binaries).map(|path| println!("{}", path.display()))
 }
 
 /// The workspace root: xtask's manifest directory is `<root>/xtask`, independent of the caller's
@@ -126,7 +140,7 @@ pub fn run_python<S: AsRef<OsStr>>(
     args: impl IntoIterator<Item = S>,
 ) -> Result {
     setup::run(needs)?;
-    let fmu = fmu::run()?;
+    let fmu = fmu::run(fmu::Binaries::Available)?;
     exec(
         Command::new(setup::venv_python())
             .current_dir(root())

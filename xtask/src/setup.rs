@@ -7,7 +7,18 @@
 //!   by tests/fmi_import.rs) depends on `fmi-sys`, whose build script runs bindgen, which loads
 //!   libclang at build time.
 //!
-//! A stamp file per set skips the install while its requirements are unchanged.
+//! Beside those, for the FMU's binaries (`cargo xtask fmu`, which every task that builds the FMU
+//! runs):
+//!
+//! - [`ensure_zig`]: the linux64 build's linker, zig (PyPI's `ziglang`) driven by cargo-zigbuild
+//!   (PyPI's wheel of its binary), pinned in `python/requirements-build.txt`, into `.venv`; they
+//!   link against glibc 2.28's symbols, so the binary loads on RHEL 8, Ubuntu 20.04 and later;
+//! - [`ensure_win64_toolchain`]: the win64 build's compiler and linker from Debian, with apt-get
+//!   as root (or password-less sudo): `rustc-web` (a rustc 1.96 at /usr/bin/rustc) with its
+//!   standard library's source `rust-web-src` for `-Zbuild-std`, and `gcc-mingw-w64-x86-64`;
+//! - [`ensure_wine`]: `wine64`, which the tests run the win64 DLL in (`Needs::Developing`).
+//!
+//! A stamp file per Python set skips the install while its requirements are unchanged.
 
 use crate::{exec, root, Result};
 use std::path::{Path, PathBuf};
@@ -44,6 +55,15 @@ pub fn run(needs: Needs) -> Result {
         ensure_libclang()?;
     }
     ensure_venv(needs)
+}
+
+/// What `cargo xtask setup` and `cargo xtask test` prepare: [`Needs::Developing`], the tools of
+/// every binary of the FMU and Wine for the win64 tests.
+pub fn everything() -> Result {
+    run(Needs::Developing)?;
+    ensure_zig()?;
+    ensure_win64_toolchain()?;
+    ensure_wine()
 }
 
 /// The venv's interpreter.
@@ -164,13 +184,18 @@ fn libclang_in(dir: &Path) -> Option<PathBuf> {
 
 fn ensure_venv(needs: Needs) -> Result {
     let (file, imports, stamp_name) = needs.requirements();
-    let requirements_path = root().join(file);
     // The stamp holds every file the set reads: a change to the runtime set reinstalls both.
+    ensure_python_set(&["python/requirements-run.txt", file], imports, stamp_name)
+}
+
+/// Installs the pinned requirements file `files.last()` into `.venv` (made first if missing)
+/// unless the stamp `stamp_name` holds all of `files` as they are and `imports` runs.
+fn ensure_python_set(files: &[&str], imports: &str, stamp_name: &str) -> Result {
+    let file = files.last().expect("a requirements file");
+    let requirements_path = root().join(file);
     let mut requirements = String::new();
-    for path in [
-        root().join("python/requirements-run.txt"),
-        requirements_path.clone(),
-    ] {
+    for name in files {
+        let path = root().join(name);
         requirements += &std::fs::read_to_string(&path)
             .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
     }
@@ -208,6 +233,151 @@ fn ensure_venv(needs: Needs) -> Result {
     )?;
     std::fs::write(&stamp, requirements)
         .map_err(|e| format!("cannot write {}: {e}", stamp.display()))
+}
+
+/// The venv's directory of executables (cargo-zigbuild; `python3` with `ziglang`).
+pub fn venv_bin() -> PathBuf {
+    root().join(".venv/bin")
+}
+
+/// zig and cargo-zigbuild for the linux64 build, from PyPI into `.venv`
+/// (`python/requirements-build.txt`). cargo-zigbuild finds zig as `python3 -m ziglang` with
+/// the venv's bin directory first on PATH ([`venv_bin`]).
+pub fn ensure_zig() -> Result {
+    ensure_python_set(
+        &["python/requirements-build.txt"],
+        "import ziglang, shutil, sys; sys.exit(shutil.which('cargo-zigbuild') is None)",
+        "requirements-build.stamp",
+    )?;
+    // The check above ran with the venv's interpreter but the caller's PATH: look in the venv.
+    let zigbuild = venv_bin().join("cargo-zigbuild");
+    if zigbuild.is_file() {
+        Ok(())
+    } else {
+        Err(format!(
+            "python/requirements-build.txt was installed but {} is missing",
+            zigbuild.display()
+        ))
+    }
+}
+
+/// The rustc that builds binaries/win64: Debian's `rustc-web`. rustup's toolchains have no
+/// standard library for x86_64-pc-windows-gnu here (rustup's own servers are out of reach), so
+/// the FMU's build compiles one from `rust-web-src` with `-Zbuild-std`.
+pub const WIN64_RUSTC: &str = "/usr/bin/rustc";
+/// The win64 linker, from Debian's `gcc-mingw-w64-x86-64`.
+pub const WIN64_LINKER: &str = "x86_64-w64-mingw32-gcc";
+const WIN64_PACKAGES: [&str; 3] = ["rustc-web", "rust-web-src", "gcc-mingw-w64-x86-64"];
+
+/// Whether the win64 toolchain is there: the rustc, its standard library's source (where
+/// `-Zbuild-std` looks, under its sysroot) and the mingw-w64 linker.
+pub fn win64_toolchain_found() -> bool {
+    let sysroot = Command::new(WIN64_RUSTC)
+        .args(["--print", "sysroot"])
+        .output()
+        .ok()
+        .filter(|out| out.status.success())
+        .map(|out| PathBuf::from(String::from_utf8_lossy(&out.stdout).trim()));
+    let source = sysroot.is_some_and(|dir| {
+        dir.join("lib/rustlib/src/rust/library/Cargo.lock")
+            .is_file()
+    });
+    source && runs(WIN64_LINKER, "--version")
+}
+
+/// Installs the win64 toolchain ([`WIN64_PACKAGES`]) with apt-get when it is missing.
+pub fn ensure_win64_toolchain() -> Result {
+    ensure_debian_packages(
+        "binaries/win64",
+        &WIN64_PACKAGES,
+        win64_toolchain_found,
+        "or build the FMU with binaries/linux64 alone: `cargo xtask fmu --linux64-only`",
+    )
+}
+
+/// Where Wine's 64-bit loader is: Debian's `wine64` package installs it outside PATH (the
+/// `wine` package adds the /usr/bin wrappers).
+pub fn wine() -> Option<PathBuf> {
+    ["wine64", "wine"]
+        .iter()
+        .find(|name| runs(name, "--version"))
+        .map(PathBuf::from)
+        .or_else(|| {
+            let debian = PathBuf::from("/usr/lib/wine/wine64");
+            debian.is_file().then_some(debian)
+        })
+}
+
+/// `wine64`, which python/tests/test_win64.py runs the FMU's win64 DLL in.
+pub fn ensure_wine() -> Result {
+    ensure_debian_packages(
+        "the win64 tests (python/tests/test_win64.py)",
+        &["wine64"],
+        || wine().is_some(),
+        "",
+    )
+}
+
+/// Installs `packages` with apt-get unless `found` says they are there: as root (as CI is) or
+/// through password-less sudo; otherwise the error says what `what` needs and how to install it.
+pub fn ensure_debian_packages(
+    what: &str,
+    packages: &[&str],
+    found: impl Fn() -> bool,
+    otherwise: &str,
+) -> Result {
+    if found() {
+        return Ok(());
+    }
+    let list = packages.join(" ");
+    let apt: fn() -> Command = if is_root() {
+        apt
+    } else if Command::new("sudo")
+        .args(["-n", "true"])
+        .output()
+        .is_ok_and(|out| out.status.success())
+    {
+        sudo_apt
+    } else {
+        let otherwise = if otherwise.is_empty() {
+            String::new()
+        } else {
+            format!(", {otherwise}")
+        };
+        return Err(format!(
+            "{what} needs {list} and they were not found; install them with \
+             `sudo apt-get install -y --no-install-recommends {list}` (Debian 12){otherwise}"
+        ));
+    };
+    eprintln!("xtask: {what} needs {list}; installing with apt-get");
+    exec(apt().arg("update"))?;
+    exec(
+        apt()
+            .args(["install", "-y", "--no-install-recommends"])
+            .args(packages),
+    )?;
+    if found() {
+        Ok(())
+    } else {
+        Err(format!(
+            "{list} were installed but {what} still cannot find them"
+        ))
+    }
+}
+
+/// apt-get through password-less sudo (`-n`: fail rather than ask), never asking anything.
+fn sudo_apt() -> Command {
+    let mut cmd = Command::new("sudo");
+    cmd.args(["-n", "env", "DEBIAN_FRONTEND=noninteractive", "apt-get"]);
+    cmd
+}
+
+/// Whether `program arg` starts and exits 0.
+fn runs(program: impl AsRef<std::ffi::OsStr>, arg: &str) -> bool {
+    Command::new(program)
+        .arg(arg)
+        .output()
+        .is_ok_and(|out| out.status.success())
 }
 
 /// The interpreter that makes the venv: `PYTHON`, or `python3`. Debian ships `venv` without

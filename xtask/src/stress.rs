@@ -32,7 +32,7 @@ pub fn run() -> Result {
     let program = target_dir().join("release/examples/fmu_stress");
     let dir = target_dir().join("stress");
     std::fs::create_dir_all(&dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
-    let library = unpack_binary(&crate::fmu::run()?, &dir)?;
+    let library = unpack_binary(&crate::fmu::run(crate::fmu::Binaries::Available)?, &dir)?;
     eprintln!("xtask: built in {:.0} s", clock.elapsed().as_secs_f64());
 
     let soak = Command::new(&program)
@@ -160,43 +160,15 @@ fn summary(log: &str) -> Vec<String> {
 }
 
 fn ensure_valgrind() -> Result {
-    let works = || {
-        Command::new("valgrind")
-            .arg("--version")
-            .output()
-            .is_ok_and(|out| out.status.success())
-    };
-    if works() {
-        return Ok(());
-    }
-    let apt: fn() -> Command = if setup::is_root() {
-        setup::apt
-    } else if Command::new("sudo")
-        .args(["-n", "true"])
-        .output()
-        .is_ok_and(|out| out.status.success())
-    {
-        sudo_apt
-    } else {
-        return Err(
-            "valgrind is needed for the leak check and none was found; install it with \
-             `sudo apt-get install -y valgrind` (Debian/Ubuntu)"
-                .into(),
-        );
-    };
-    eprintln!("xtask: valgrind not found; installing it with apt-get");
-    exec(apt().arg("update"))?;
-    exec(apt().args(["install", "-y", "--no-install-recommends", "valgrind"]))?;
-    if works() {
-        Ok(())
-    } else {
-        Err("valgrind was installed but does not run".into())
-    }
-}
-
-/// apt-get through password-less sudo (`-n`: fail rather than ask), never asking anything.
-fn sudo_apt() -> Command {
-    let mut cmd = Command::new("sudo");
-    cmd.args(["-n", "env", "DEBIAN_FRONTEND=noninteractive", "apt-get"]);
-    cmd
+    setup::ensure_debian_packages(
+        "the leak check",
+        &["valgrind"],
+        || {
+            Command::new("valgrind")
+                .arg("--version")
+                .output()
+                .is_ok_and(|out| out.status.success())
+        },
+        "",
+    )
 }

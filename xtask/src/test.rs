@@ -4,9 +4,10 @@ use crate::{all_ok, cargo, exec, root, setup, Result};
 use std::process::Command;
 
 pub fn run() -> Result {
-    setup::run(setup::Needs::Developing)?;
-    // tests/fmi_import.rs and python/tests both load target/fmu/DualRotorOCT.fmu.
-    let fmu = crate::fmu::run()?;
+    setup::everything()?;
+    // tests/fmi_import.rs and python/tests both load target/fmu/DualRotorOCT.fmu, the win64
+    // tests its binaries/win64 under Wine.
+    let fmu = crate::fmu::run(crate::fmu::Binaries::Every)?;
     eprintln!("xtask: FMU at {}", fmu.display());
     // Run both suites even if the first fails, so one run reports everything.
     let rust = exec(
