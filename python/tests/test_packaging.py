@@ -29,7 +29,9 @@ def test_archive_layout(fmu_path, model_description):
     identifier = model_description.coSimulation.modelIdentifier
     with zipfile.ZipFile(fmu_path) as archive:
         names = set(archive.namelist())
-    assert {"modelDescription.xml", f"binaries/linux64/{identifier}.so", "documentation/index.html"} <= names
+    binaries = {f"binaries/linux64/{identifier}.so", f"binaries/win64/{identifier}.dll"}
+    assert {"modelDescription.xml", "documentation/index.html"} | binaries <= names
+    assert {n for n in names if n.startswith("binaries/")} == binaries, "a binary that no test covers"
 
 
 def test_binary_exports_all_fmi2_cs_functions(unzipdir, model_description):

@@ -4,8 +4,13 @@ use std::path::PathBuf;
 
 /// Decodes `file:` URIs in the forms importers use: `file:/p`, `file:///p`,
 /// `file://localhost/p`, `file://host/p` (host kept as a UNC-style prefix) and
-/// percent-encoded characters. None for other schemes or malformed escapes.
+/// percent-encoded characters. None for other schemes or malformed escapes. On Windows a drive
+/// letter loses the slash before it: `file:///C:/fmu/resources` is `C:/fmu/resources`.
 pub fn resource_path(uri: &str) -> Option<PathBuf> {
+    decode(uri, cfg!(windows)).map(PathBuf::from)
+}
+
+fn decode(uri: &str, windows: bool) -> Option<String> {
     let rest = uri.strip_prefix("file:")?;
     let path = if let Some(after) = rest.strip_prefix("//") {
         let slash = after.find('/').unwrap_or(after.len());
@@ -21,7 +26,12 @@ pub fn resource_path(uri: &str) -> Option<PathBuf> {
     if !path.starts_with('/') {
         return None;
     }
-    percent_decode(&path).map(PathBuf::from)
+    let path = percent_decode(&path)?;
+    let bytes = path.as_bytes();
+    if windows && bytes.len() >= 3 && bytes[1].is_ascii_alphabetic() && bytes[2] == b':' {
+        return Some(path[1..].to_string());
+    }
+    Some(path)
 }
 
 fn percent_decode(s: &str) -> Option<String> {
@@ -64,6 +74,24 @@ mod tests {
         assert_eq!(
             p("file:///tmp/with%20space/%C3%A9").as_deref(),
             Some("/tmp/with space/é")
+        );
+    }
+
+    #[test]
+    fn a_drive_letter_loses_its_slash_on_windows_only() {
+        let uri = "file:///C:/Users/fmu%20user/resources";
+        assert_eq!(
+            decode(uri, true).as_deref(),
+            Some("C:/Users/fmu user/resources")
+        );
+        assert_eq!(
+            decode(uri, false).as_deref(),
+            Some("/C:/Users/fmu user/resources")
+        );
+        assert_eq!(decode("file:///tmp/r", true).as_deref(), Some("/tmp/r"));
+        assert_eq!(
+            decode("file://server/share/r", true).as_deref(),
+            Some("//server/share/r")
         );
     }
 
