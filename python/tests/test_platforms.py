@@ -250,7 +250,16 @@ def test_win64_under_wine_gives_linux64s_results(
 
 
 def test_the_comparison_sees_a_moved_output(model_description):
+    """The check itself: a millimetre in the depth or a microradian in the pitch fails it at
+    1e-7 of the scale (557 m, the x position; 1 mrad), a picometre does not."""
     units = unit_of(model_description)
     reference = {"depth": 75.15, "x": 557.4, "pitch": 0.001, "power": 6.3e5}
-    assert off_by_unit_scale(reference, dict(reference), units, 1e-7) == []
-    assert off_by_unit_scale(reference, dict(reference, depth=75.15 + 1e-3), units, 1e-7) == ["depth: 75.151 against 75.15 (1.79e-06 of the scale)"]
+
+    def off(**changes):
+        moved = {name: reference[name] + change for name, change in changes.items()}
+        return [line.split(":")[0] for line in off_by_unit_scale(reference, dict(reference, **moved), units, 1e-7)]
+
+    assert off() == []
+    assert off(depth=1e-3) == ["depth"]
+    assert off(pitch=1e-6) == ["pitch"]
+    assert off(depth=1e-12, power=1e-6) == []

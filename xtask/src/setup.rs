@@ -244,13 +244,13 @@ pub fn venv_bin() -> PathBuf {
 /// (`python/requirements-build.txt`). cargo-zigbuild finds zig as `python3 -m ziglang` with
 /// the venv's bin directory first on PATH ([`venv_bin`]).
 pub fn ensure_zig() -> Result {
-    ensure_python_set(
-        &["python/requirements-build.txt"],
-        "import ziglang, shutil, sys; sys.exit(shutil.which('cargo-zigbuild') is None)",
-        "requirements-build.stamp",
-    )?;
-    // The check above ran with the venv's interpreter but the caller's PATH: look in the venv.
+    const STAMP: &str = "requirements-build.stamp";
     let zigbuild = venv_bin().join("cargo-zigbuild");
+    if !zigbuild.is_file() {
+        // A stamp without the binary it stands for must not skip the install.
+        let _ = std::fs::remove_file(root().join(".venv").join(STAMP));
+    }
+    ensure_python_set(&["python/requirements-build.txt"], "import ziglang", STAMP)?;
     if zigbuild.is_file() {
         Ok(())
     } else {
