@@ -238,9 +238,8 @@ def test_win64_under_wine_gives_linux64s_results(
     assert out.returncode == 0, out.stderr
     assert parse(out.stdout, names) == fmpy, "the Linux importer does not reproduce FMPy on binaries/linux64"
 
-    run = wine(
-        [str(exe), *importer_args(model_description, windows_path(win64), "file:///" + windows_path(tmp_path).replace("\\", "/"), stop, step, start_values, vrs)]
-    )
+    resources = "file:///" + windows_path(tmp_path).replace("\\", "/")
+    run = wine([str(exe), *importer_args(model_description, windows_path(win64), resources, stop, step, start_values, vrs)])
     assert run.returncode == 0, f"importer.exe under Wine failed ({run.returncode}): {run.stdout}{run.stderr}"
     windows = parse(run.stdout, names)
     assert sorted(windows) == sorted(fmpy)

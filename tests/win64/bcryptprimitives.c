@@ -4,9 +4,9 @@
  * Rust's standard library on Windows 10 and later draws its random seeds (HashMap's keys) from
  * ProcessPrng, which bcryptprimitives.dll exports. Wine 8 has no such DLL, so the FMU's DLL would
  * not load; placed beside the importer, this one serves ProcessPrng from BCryptGenRandom, which
- * Wine's bcrypt.dll has. On Windows the system's own DLL is found first (it is a known DLL).
+ * Wine's bcrypt.dll has. Windows 10 and later have the real one, and the FMU needs nothing more.
  *
- * Built by python/tests/test_win64.py with
+ * Built by python/tests/test_platforms.py with
  *   x86_64-w64-mingw32-gcc -shared -O2 -o bcryptprimitives.dll bcryptprimitives.c -lbcrypt
  */
 #include <windows.h>

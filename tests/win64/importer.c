@@ -1,10 +1,10 @@
 /* A minimal FMI 2.0 Co-Simulation importer: loads the FMU's binary, runs one experiment at a
  * fixed communication step and prints the chosen Real outputs at its end.
  *
- * python/tests/test_win64.py cross-compiles it with x86_64-w64-mingw32-gcc and runs it under Wine
- * on the FMU's binaries/win64 DLL, and builds it with the host's cc for binaries/linux64 too, so
- * that the importer itself is checked against FMPy on the same binary. It declares the few FMI
- * types it uses itself, so it needs no headers but the C library's and the platform's.
+ * python/tests/test_platforms.py cross-compiles it with x86_64-w64-mingw32-gcc and runs it under
+ * Wine on the FMU's binaries/win64 DLL, and builds it with the host's cc for binaries/linux64
+ * too, so that the importer itself is checked against FMPy on the same binary. It declares the
+ * few FMI types it uses itself, so it needs no headers but the C library's and the platform's.
  *
  * usage: importer LIBRARY GUID RESOURCE_URI STOP_TIME STEP [SET...] -- VR...
  *   SET is TVR=VALUE, T one of r (Real), i (Integer), b (Boolean, 0 or 1), s (String):
@@ -119,7 +119,8 @@ int main(int argc, char **argv)
     int i, first_output = 0, ok = 1;
 
     if (argc < 7) {
-        fprintf(stderr, "usage: importer LIBRARY GUID RESOURCE_URI STOP_TIME STEP [SET...] -- VR...\n");
+        fprintf(stderr,
+                "usage: importer LIBRARY GUID RESOURCE_URI STOP_TIME STEP [SET...] -- VR...\n");
         return 2;
     }
     for (i = 6; i < argc; i++) {

@@ -16,7 +16,7 @@
 //! - [`ensure_win64_toolchain`]: the win64 build's compiler and linker from Debian, with apt-get
 //!   as root (or password-less sudo): `rustc-web` (a rustc 1.96 at /usr/bin/rustc) with its
 //!   standard library's source `rust-web-src` for `-Zbuild-std`, and `gcc-mingw-w64-x86-64`;
-//! - [`ensure_wine`]: `wine64`, which the tests run the win64 DLL in (`Needs::Developing`).
+//! - `wine64`, which the tests run the win64 DLL in ([`everything`]: `cargo xtask setup`, `test`).
 //!
 //! A stamp file per Python set skips the install while its requirements are unchanged.
 
@@ -62,8 +62,20 @@ pub fn run(needs: Needs) -> Result {
 pub fn everything() -> Result {
     run(Needs::Developing)?;
     ensure_zig()?;
-    ensure_win64_toolchain()?;
-    ensure_wine()
+    // One apt-get run for whatever of both is missing.
+    let mut packages = Vec::new();
+    if !win64_toolchain_found() {
+        packages.extend(WIN64_PACKAGES);
+    }
+    if wine().is_none() {
+        packages.push("wine64");
+    }
+    ensure_debian_packages(
+        "binaries/win64 and its tests (python/tests/test_platforms.py)",
+        &packages,
+        || win64_toolchain_found() && wine().is_some(),
+        "",
+    )
 }
 
 /// The venv's interpreter.
@@ -306,16 +318,6 @@ pub fn wine() -> Option<PathBuf> {
             let debian = PathBuf::from("/usr/lib/wine/wine64");
             debian.is_file().then_some(debian)
         })
-}
-
-/// `wine64`, which python/tests/test_win64.py runs the FMU's win64 DLL in.
-pub fn ensure_wine() -> Result {
-    ensure_debian_packages(
-        "the win64 tests (python/tests/test_win64.py)",
-        &["wine64"],
-        || wine().is_some(),
-        "",
-    )
 }
 
 /// Installs `packages` with apt-get unless `found` says they are there: as root (as CI is) or
