@@ -1,6 +1,6 @@
 """The seed paper's cases (Mokari, VanZwieten, Tang, Sninsky) through the packaged DualRotorOCT FMU
-with FMPy: Table 3 (§3.1), Fig. 3 (§3.2), Fig. 4 (§4, closed loop) and the slides' turbulence and
-shear cases, for the built-in design and, beside it in the tables of Table 3, Fig. 3 and Fig. 4,
+with FMPy: Table 3 (§3.1), Fig. 3 (§3.2), Fig. 4 (§4, closed loop), Fig. 4's cases again with rated-power
+control, and the slides' turbulence and shear cases, for the built-in design and, beside it in the tables of Table 3, Fig. 3 and Fig. 4,
 for a second design file (--fit, by default designs/paper_fit.toml, the calibration of
 python/calibrate.py). Writes one CSV per case and the figures into --out (the second design's
 CSVs into --out/<its name>/), copies the figures to docs/figures/ and rewrites the generated
@@ -80,6 +80,9 @@ FIG4_PAPER = {
 # The slides' cases: (current_shear 1/s, turbulence_intensity).
 SLIDES = [(0.0, 0.10), (0.0, 0.20), (0.0, 0.37), (0.005, 0.10), (0.005, 0.37)]
 SLIDES_FROM = 120.0  # s: the slides' statistics use 120-1200 s
+# Fig. 4's cases with rated-power control (generator_control 3): the model's 500 kW per generator,
+# which the K w^2 law reaches at about 1.9 m/s.
+RATED_POWER = 500e3  # W
 # Differences beyond this fraction of the paper's value are flagged; the paper's values are whole
 # numbers, so differences within their rounding (half a unit) are never flagged.
 FLAG_FRACTION = 0.10
@@ -131,6 +134,23 @@ def cases():
                     "depth_control": True,
                     "depth_ref": DEPTH_REF,
                     "turbulence_intensity": 0.10,
+                },
+                input=None,
+            )
+        )
+    for flow in FLOWS:
+        out.append(
+            dict(
+                name=f"rated_flow_{flow:.1f}",
+                group="rated",
+                key=flow,
+                start={
+                    "flow_speed": flow,
+                    "depth_control": True,
+                    "depth_ref": DEPTH_REF,
+                    "turbulence_intensity": 0.10,
+                    "generator_control": 3,
+                    "rated_power": RATED_POWER,
                 },
                 input=None,
             )
@@ -426,6 +446,47 @@ def closed_loop_block(designs):
     ]
 
 
+def rated_block(design):
+    """Fig. 4's closed loop with rated control beside the same runs with the K w^2 law alone."""
+    lines = header(
+        "flow [m/s]",
+        ("mean depth [m]", ["law", "rated"]),
+        ("max \\|depth − 75\\| [m]", ["law", "rated"]),
+        ("mean `power_1` [kW]", ["law", "rated"]),
+        ("mean `thrust_1` [kN]", ["law", "rated"]),
+        "mean `blade_pitch_actual_1` [°]",
+        "max `blade_pitch_actual_1` [°]",
+        "mean pitch [°]",
+        "mean yaw [°]",
+        "mean fill [%]",
+    )
+    for flow in FLOWS:
+        law = window(design["runs"]["fig4"][flow], STOP_TIME - TAIL)
+        rated = window(design["runs"]["rated"][flow], STOP_TIME - TAIL)
+        both = (law, rated)
+        line = [f"{flow:.1f}"]
+        line += [num(float(r["depth"].mean())) for r in both]
+        line += [num(float(np.abs(r["depth"] - DEPTH_REF).max())) for r in both]
+        line += [num(float(kw(r["power_1"]).mean()), 0) for r in both]
+        line += [num(float(kw(r["thrust_1"]).mean()), 0) for r in both]
+        line.append(num(float(deg(rated["blade_pitch_actual_1"]).mean())))
+        line.append(num(float(deg(rated["blade_pitch_actual_1"]).max())))
+        line.append(num(float(deg(rated["pitch"]).mean())))
+        line.append(num(float(deg(rated["yaw"]).mean())))
+        line.append(num(100 * float(rated["fill_fore_actual"].mean()), 0))
+        lines.append("| " + " | ".join(line) + " |")
+    return [
+        f"Fig. 4's cases (`depth_control` on, `depth_ref` {DEPTH_REF:g} m, turbulence intensity 10 %, "
+        f"seed 1, 50/50 static start) with `generator_control` 3 and `rated_power` "
+        f"{RATED_POWER / 1e3:g} kW per generator (*rated*), beside the same runs under the K·ω² law "
+        f"alone (*law*, the table above); statistics over the last {TAIL / 60:g} minutes; pitch, yaw "
+        "and fill of the rated runs. The default design only.",
+        "",
+        *lines,
+        *fallback_note("rated"),
+    ]
+
+
 def slides_block(design):
     runs = design["runs"]["slides"]
     lines = [
@@ -457,6 +518,7 @@ CAPTIONS = {
     "table3": "Table 3 (§3.1): fills stepped at 2 min, 1.6 m/s",
     "fig3": "Fig. 3 (§3.2): flow speed sweep, 50/50 fills",
     "fig4": "Fig. 4 (§4): closed-loop depth control at 75 m, TI 10 %",
+    "rated": f"Fig. 4's cases with rated-power control ({RATED_POWER / 1e3:g} kW per generator)",
     "slides": "The slides' cases: turbulence and shear, open loop, 50/50, 1.6 m/s",
 }
 
@@ -574,6 +636,31 @@ def plot_fig4(runs, path, design_label):
     axes[3].set_title("Water fill of the chambers (both commanded alike by the controller)", fontsize=9)
     legend_right(axes[0], "flow speed")
     finish(fig, axes, f"Fig. 4: closed-loop depth control, turbulence intensity 10 % ({design_label})", path)
+
+
+def plot_rated(runs, path, design_label):
+    fig, axes = plt.subplots(4, 1, figsize=(10, 10.5), sharex=True)
+    for flow, colour in zip(FLOWS, colours(len(FLOWS))):
+        r = runs[flow]
+        t = r["time"] / 60
+        label = f"{flow:.1f} m/s"
+        axes[0].plot(t, r["depth"], color=colour, lw=1, label=label)
+        axes[1].plot(t, kw(r["power_1"]), color=colour, lw=1, label=label)
+        axes[2].plot(t, kw(r["thrust_1"]), color=colour, lw=1, label=label)
+        axes[3].plot(t, deg(r["blade_pitch_actual_1"]), color=colour, lw=1, label=label)
+    axes[0].axhline(DEPTH_REF, color="k", lw=0.8, ls="--", label="depth_ref")
+    axes[0].invert_yaxis()
+    axes[0].set_ylabel("depth [m]")
+    axes[0].set_title(f"Depth (axis points down), reference {DEPTH_REF:g} m dashed", fontsize=9)
+    axes[1].axhline(RATED_POWER / 1e3, color="k", lw=0.8, ls="--", label="rated_power")
+    axes[1].set_ylabel("power [kW]")
+    axes[1].set_title("Electrical power of generator 1, rated power dashed", fontsize=9)
+    axes[2].set_ylabel("thrust [kN]")
+    axes[2].set_title("Thrust of rotor 1", fontsize=9)
+    axes[3].set_ylabel("blade pitch [°]")
+    axes[3].set_title("Actual blade pitch of rotor 1, positive towards feather", fontsize=9)
+    legend_right(axes[0], "flow speed")
+    finish(fig, axes, f"Fig. 4's cases with rated-power control, TI 10 % ({design_label})", path)
 
 
 def plot_slides(runs, path, design_label):
@@ -717,7 +804,13 @@ def main():
     finally:
         shutil.rmtree(unzipdir, ignore_errors=True)
 
-    plots = {"table3": plot_table3, "fig3": plot_fig3, "fig4": plot_fig4, "slides": plot_slides}
+    plots = {
+        "table3": plot_table3,
+        "fig3": plot_fig3,
+        "fig4": plot_fig4,
+        "rated": plot_rated,
+        "slides": plot_slides,
+    }
     figures, pngs = [], []
     for group, draw in plots.items():
         for design in designs:
@@ -734,6 +827,7 @@ def main():
         "table3": table3_block(designs),
         "fig3": fig3_block(designs),
         "closed-loop": closed_loop_block(designs),
+        "rated": rated_block(designs[0]),
         "slides": slides_block(designs[0]),
         "figures": figures_block(figures),
     }

@@ -29,7 +29,7 @@ use crate::physics::flow::Flow;
 use nalgebra::Vector3;
 
 /// The pitch loop's closed-loop natural frequency [rad/s] and damping ratio (Jonkman et al.
-/// 2009, §7.4).
+/// 2009, §7.3).
 const NATURAL_FREQUENCY: f64 = 0.6;
 const DAMPING: f64 = 0.7;
 /// The schedule's pitch step [rad], and the differences' steps in pitch [rad] and in speed
