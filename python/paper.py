@@ -450,6 +450,7 @@ def rated_block(design):
     """Fig. 4's closed loop with rated control beside the same runs with the K w^2 law alone."""
     lines = header(
         "flow [m/s]",
+        "start depth [m] rated",
         ("mean depth [m]", ["law", "rated"]),
         ("max \\|depth − 75\\| [m]", ["law", "rated"]),
         ("mean `power_1` [kW]", ["law", "rated"]),
@@ -464,7 +465,7 @@ def rated_block(design):
         law = window(design["runs"]["fig4"][flow], STOP_TIME - TAIL)
         rated = window(design["runs"]["rated"][flow], STOP_TIME - TAIL)
         both = (law, rated)
-        line = [f"{flow:.1f}"]
+        line = [f"{flow:.1f}", mark(design, "rated", flow, num(float(design["runs"]["rated"][flow]["depth"][0])))]
         line += [num(float(r["depth"].mean())) for r in both]
         line += [num(float(np.abs(r["depth"] - DEPTH_REF).max())) for r in both]
         line += [num(float(kw(r["power_1"]).mean()), 0) for r in both]
