@@ -1,6 +1,7 @@
 """The seed paper's cases (Mokari, VanZwieten, Tang, Sninsky) through the packaged DualRotorOCT FMU
 with FMPy: Table 3 (§3.1), Fig. 3 (§3.2), Fig. 4 (§4, closed loop), Fig. 4's cases again with rated-power
-control, and the slides' turbulence and shear cases, for the built-in design and, beside it in the tables of Table 3, Fig. 3 and Fig. 4,
+control, and the slides' turbulence and shear cases, for the built-in design and, beside it in
+the tables of Table 3, Fig. 3 and Fig. 4,
 for a second design file (--fit, by default designs/paper_fit.toml, the calibration of
 python/calibrate.py). Writes one CSV per case and the figures into --out (the second design's
 CSVs into --out/<its name>/), copies the figures to docs/figures/ and rewrites the generated
@@ -123,38 +124,12 @@ def cases():
         out.append(
             dict(name=f"fig3_flow_{flow:.1f}", group="fig3", key=flow, start={"flow_speed": flow}, input=None)
         )
-    for flow in FLOWS:
-        out.append(
-            dict(
-                name=f"fig4_flow_{flow:.1f}",
-                group="fig4",
-                key=flow,
-                start={
-                    "flow_speed": flow,
-                    "depth_control": True,
-                    "depth_ref": DEPTH_REF,
-                    "turbulence_intensity": 0.10,
-                },
-                input=None,
-            )
-        )
-    for flow in FLOWS:
-        out.append(
-            dict(
-                name=f"rated_flow_{flow:.1f}",
-                group="rated",
-                key=flow,
-                start={
-                    "flow_speed": flow,
-                    "depth_control": True,
-                    "depth_ref": DEPTH_REF,
-                    "turbulence_intensity": 0.10,
-                    "generator_control": 3,
-                    "rated_power": RATED_POWER,
-                },
-                input=None,
-            )
-        )
+    # Fig. 4's closed loop, and the same with rated control.
+    for group, control in (("fig4", {}), ("rated", {"generator_control": 3, "rated_power": RATED_POWER})):
+        for flow in FLOWS:
+            start = {"flow_speed": flow, "depth_control": True, "depth_ref": DEPTH_REF, "turbulence_intensity": 0.10}
+            name = f"{group}_flow_{flow:.1f}"
+            out.append(dict(name=name, group=group, key=flow, start={**start, **control}, input=None))
     for shear, ti in SLIDES:
         out.append(
             dict(
