@@ -1,10 +1,10 @@
 """The seed paper's cases (Mokari, VanZwieten, Tang, Sninsky) through the packaged DualRotorOCT FMU
 with FMPy: Table 3 (§3.1), Fig. 3 (§3.2), Fig. 4 (§4, closed loop), Fig. 4's cases again with
 rated-power control, and the slides' turbulence and shear cases, for the built-in design and,
-beside it in the tables of Table 3, Fig. 3 and Fig. 4, for a second design file (--fit, by default designs/paper_fit.toml, the calibration of
-python/calibrate.py). Writes one CSV per case and the figures into --out (the second design's
-CSVs into --out/<its name>/), copies the figures to docs/figures/ and rewrites the generated
-blocks of --doc (docs/validation.md).
+beside it in the tables of Table 3, Fig. 3 and Fig. 4, for a second design file (--fit, by
+default designs/paper_fit.toml, the calibration of python/calibrate.py). Writes one CSV per case
+and the figures into --out (the second design's CSVs into --out/<its name>/), copies the figures
+to docs/figures/ and rewrites the generated blocks of --doc (docs/validation.md).
 
 Run by `cargo xtask paper`; by hand:
     .venv/bin/python python/paper.py --fmu target/fmu/DualRotorOCT.fmu --out target/paper \
