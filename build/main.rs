@@ -101,6 +101,11 @@ struct Variable {
     /// A design parameter's key in the design file (`wing.span`): its start value is the
     /// built-in design's.
     design: Option<String>,
+    /// A continuous Real output whose first time derivative fmi2GetRealOutputDerivatives gives
+    /// (maxOutputDerivativeOrder 1); FMI 2.0 has no per-variable attribute for it, so the
+    /// manual lists these outputs.
+    #[serde(default)]
+    derivative: bool,
     /// Set by [`expand`] for each variable of a row with a count: the row's name, its count
     /// and the variable's index; the model sees such an input or parameter as one array.
     #[serde(skip)]
@@ -273,6 +278,12 @@ fn check(t: &Table) {
                 v.name
             );
         }
+        assert!(
+            !v.derivative
+                || (v.ty == "Real" && v.causality == "output" && v.variability == "continuous"),
+            "{}: derivative = true is for continuous Real outputs",
+            v.name
+        );
         if let Some(r) = &v.rust {
             assert!(
                 v.ty == "Integer" && settable && ["usize", "u64", "i32"].contains(&r.as_str()),

@@ -63,11 +63,12 @@ pub fn variables(t: &Table, guid: &str) -> String {
         };
         writeln!(
             s,
-            "    VariableInfo {{ name: {:?}, vr: {}, ty: VarType::{ty}, causality: Causality::{cau}, variability: Variability::{var}, start: {start}, min: {}, max: {} }},",
+            "    VariableInfo {{ name: {:?}, vr: {}, ty: VarType::{ty}, causality: Causality::{cau}, variability: Variability::{var}, start: {start}, min: {}, max: {}, derivative: {} }},",
             v.name,
             v.vr,
             f(&v.min, "f64::NEG_INFINITY"),
             f(&v.max, "f64::INFINITY"),
+            v.derivative,
         )
         .unwrap();
     }
@@ -168,7 +169,7 @@ pub fn interface(t: &Table) -> String {
         (
             "input",
             "Inputs",
-            "The FMU's inputs, held constant over each communication step.",
+            "The FMU's inputs, held over each communication step, or ramped over it at the rates fmi2SetRealInputDerivatives set.",
         ),
     ] {
         writeln!(
@@ -235,6 +236,28 @@ pub fn interface(t: &Table) -> String {
             .unwrap();
         }
         s.push_str("        Ok(())\n    }\n}\n\n");
+        if group == "input" {
+            s.push_str("impl Inputs {\n    /// Every Real input carried `tau` seconds along its rate in `rates` (per second),\n    /// `x + rate·tau`; the others as they are.\n    pub fn ramped(&self, rates: &Inputs, tau: f64) -> Inputs {\n        Inputs {\n");
+            for v in members(t, group) {
+                let real = v.ty == "Real";
+                match (&v.array, real) {
+                    (Some((name, ..)), true) => writeln!(
+                        s,
+                        "            {name}: std::array::from_fn(|k| self.{name}[k] + rates.{name}[k] * tau),"
+                    )
+                    .unwrap(),
+                    (Some((name, ..)), false) => writeln!(s, "            {name}: self.{name},").unwrap(),
+                    (None, true) => writeln!(
+                        s,
+                        "            {0}: self.{0} + rates.{0} * tau,",
+                        v.name
+                    )
+                    .unwrap(),
+                    (None, false) => writeln!(s, "            {0}: self.{0},", v.name).unwrap(),
+                }
+            }
+            s.push_str("        }\n    }\n}\n\n");
+        }
     }
     let design: Vec<&Variable> = t.variable.iter().filter(|v| v.design.is_some()).collect();
     writeln!(

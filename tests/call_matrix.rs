@@ -109,12 +109,13 @@ fn allowed(call: &str, state: St) -> bool {
 
 /// What the call must return where the table allows it, with valid arguments: fmi2OK, or
 /// fmi2Error with this reason in its message where the model description declares the
-/// capability absent or the variable not settable there.
+/// capability absent, the variable not settable there, or the value is not there to give.
 fn refusal_where_allowed(call: &str, state: St) -> Option<&'static str> {
     match call {
         "fmi2GetDirectionalDerivative" => Some("providesDirectionalDerivative is false"),
-        "fmi2SetRealInputDerivatives" => Some("canInterpolateInputs is false"),
-        "fmi2GetRealOutputDerivatives" => Some("maxOutputDerivativeOrder is 0"),
+        // After a failed step the outputs are the step before's, and the state that would
+        // give their derivatives is gone.
+        "fmi2GetRealOutputDerivatives" if state == St::Error => Some("the last fmi2DoStep failed"),
         // Only fmi2DoStepStatus and fmi2PendingStatus have a value here, and only after
         // fmi2Pending, which this FMU never returns.
         "fmi2GetStatus" | "fmi2GetStringStatus" => Some("canRunAsynchronuously is false"),

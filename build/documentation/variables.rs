@@ -134,7 +134,11 @@ impl Page<'_> {
                 )
                 .unwrap();
             }
-            writeln!(out, "<td>{}</td></tr>", self.description(v)).unwrap();
+            let derivative = match v.derivative {
+                true => " <em>Its first derivative: fmi2GetRealOutputDerivatives.</em>",
+                false => "",
+            };
+            writeln!(out, "<td>{}{derivative}</td></tr>", self.description(v)).unwrap();
         }
         out.push_str("</table>\n");
     }

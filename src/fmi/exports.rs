@@ -494,26 +494,32 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
     c: Fmi2Component,
-    _vr: *const Fmi2ValueReference,
-    _n: size_t,
-    _order: *const Fmi2Integer,
-    _value: *const Fmi2Real,
+    vr: *const Fmi2ValueReference,
+    n: size_t,
+    order: *const Fmi2Integer,
+    value: *const Fmi2Real,
 ) -> c_int {
-    call(c, Call::SetRealInputDerivatives, |_| {
-        Err("canInterpolateInputs is false: inputs are held over each step".into())
+    call(c, Call::SetRealInputDerivatives, |inst| {
+        let vrs = slice(vr, n, "vr[]")?;
+        let orders = slice(order, n, "order[]")?;
+        let values = slice(value, n, "value[]")?;
+        inst.set_input_derivatives(vrs, orders, values)
     })
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
     c: Fmi2Component,
-    _vr: *const Fmi2ValueReference,
-    _n: size_t,
-    _order: *const Fmi2Integer,
-    _value: *mut Fmi2Real,
+    vr: *const Fmi2ValueReference,
+    n: size_t,
+    order: *const Fmi2Integer,
+    value: *mut Fmi2Real,
 ) -> c_int {
-    call(c, Call::GetRealOutputDerivatives, |_| {
-        Err("maxOutputDerivativeOrder is 0: no output derivatives".into())
+    call(c, Call::GetRealOutputDerivatives, |inst| {
+        let vrs = slice(vr, n, "vr[]")?;
+        let orders = slice(order, n, "order[]")?;
+        let out = slice_mut(value, n, "value[]")?;
+        inst.get_output_derivatives(vrs, orders, out)
     })
 }
 

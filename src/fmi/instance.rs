@@ -6,7 +6,7 @@ use super::logger::{Logger, CATEGORY_EVENTS};
 use super::snapshot::Core;
 use super::state::{Call, State};
 use super::types::Status;
-use super::values::Values;
+use super::values::{output_rate, Values};
 use super::variables::vr;
 use super::variables::{index_of, Causality, VarType, Variability, VariableInfo, VARIABLES};
 use crate::model::{design_values, Files, Origin, Simulation};
@@ -48,6 +48,18 @@ fn getter(ty: VarType) -> Call {
         VarType::Integer => Call::GetInteger,
         VarType::Boolean => Call::GetBoolean,
         VarType::String => Call::GetString,
+    }
+}
+
+/// The derivative order `order` of argument k: 1, or an error saying why not (`higher`: why
+/// not above 1).
+fn check_order(k: usize, order: i32, higher: &str) -> Result<(), String> {
+    match order {
+        1 => Ok(()),
+        0 => Err(format!(
+            "order[{k}] is 0, which is not allowed: 1 means the first derivative"
+        )),
+        _ => Err(format!("order[{k}] is {order}: {higher}")),
     }
 }
 
@@ -246,6 +258,99 @@ impl Instance {
                 self.core.probes_fresh = false;
             }
             _ => self.core.dirty = true,
+        }
+        Ok(Status::Ok)
+    }
+
+    /// Sets first derivatives of continuous Real inputs (`order` 1), which the next
+    /// fmi2DoStep ramps them at; all or none. fmi2SetReal leaves them as they are.
+    pub fn set_input_derivatives(
+        &mut self,
+        vrs: &[u32],
+        orders: &[i32],
+        values: &[f64],
+    ) -> Result<Status, String> {
+        let mut seen = [false; VARIABLES.len()];
+        for (k, ((&vr, &order), &x)) in vrs.iter().zip(orders).zip(values).enumerate() {
+            let (i, v) = Self::variable(vr, VarType::Real)?;
+            if v.causality != Causality::Input || v.variability != Variability::Continuous {
+                return Err(format!(
+                    "{} (vr {vr}) is not a continuous input: only inputs take derivatives",
+                    v.name
+                ));
+            }
+            check_order(
+                k,
+                order,
+                "the inputs ramp linearly over a step (canInterpolateInputs), so this FMU takes first derivatives only",
+            )?;
+            if !x.is_finite() {
+                return Err(format!(
+                    "{} (vr {vr}): the derivative {x} is not a finite number",
+                    v.name
+                ));
+            }
+            if std::mem::replace(&mut seen[i], true) {
+                return Err(format!(
+                    "value reference {vr} ({}) appears twice in vr[]",
+                    v.name
+                ));
+            }
+        }
+        for (&vr, &x) in vrs.iter().zip(values) {
+            let i = Self::variable(vr, VarType::Real)?.0;
+            self.core.input_rates.set(i, x);
+        }
+        Ok(Status::Ok)
+    }
+
+    /// The first derivatives of outputs that have one (`order` 1), at the instance's time,
+    /// with the inputs' derivatives as set now.
+    pub fn get_output_derivatives(
+        &mut self,
+        vrs: &[u32],
+        orders: &[i32],
+        out: &mut [f64],
+    ) -> Result<Status, String> {
+        for (k, (&vr, &order)) in vrs.iter().zip(orders).enumerate() {
+            let (_, v) = Self::variable(vr, VarType::Real)?;
+            if v.causality != Causality::Output {
+                return Err(format!("{} (vr {vr}) is not an output", v.name));
+            }
+            if !v.derivative {
+                return Err(format!(
+                    "{} (vr {vr}) has no output derivative; the outputs that have one are listed in the FMU's documentation",
+                    v.name
+                ));
+            }
+            check_order(k, order, "maxOutputDerivativeOrder is 1")?;
+        }
+        if vrs.is_empty() {
+            return Ok(Status::Ok);
+        }
+        if self.core.state == State::Error {
+            return Err(
+                "the last fmi2DoStep failed: the outputs are those of the step before, whose derivatives the model no longer holds"
+                    .into(),
+            );
+        }
+        let sim = self
+            .core
+            .simulation
+            .as_ref()
+            .expect("a state after initialization has a simulation");
+        let rates = sim.output_rates(&self.core.input_rates.inputs()?);
+        for (o, &vr) in out.iter_mut().zip(vrs) {
+            let (i, v) = Self::variable(vr, VarType::Real)?;
+            let x = output_rate(i, &rates).expect("checked to have a derivative");
+            if !x.is_finite() {
+                return Err(format!(
+                    "the derivative of {} (vr {vr}) is not finite ({x}) at t = {} s",
+                    v.name,
+                    sim.time()
+                ));
+            }
+            *o = x;
         }
         Ok(Status::Ok)
     }
@@ -467,12 +572,43 @@ impl Instance {
                 ));
             }
         }
+        // A ramp must stay within its input's range: refused before anything moves.
+        let rates = &self.core.input_rates;
+        let ramped = (0..VARIABLES.len()).any(|i| rates.get(i) != 0.0);
+        if ramped {
+            for (i, v) in VARIABLES.iter().enumerate() {
+                let (x, rate) = (self.core.values.get(i), rates.get(i));
+                let end = x + rate * h;
+                if rate != 0.0 && !(end >= v.min && end <= v.max) {
+                    return Err(format!(
+                        "{} (vr {}) would ramp from {x} at its derivative {rate} to {end} by the step's end, outside [{}, {}]",
+                        v.name, v.vr, v.min, v.max
+                    ));
+                }
+            }
+        }
         // Refused before anything moves: a step that would run for hours.
         sim.substeps(h)?;
         sim.set_time(t);
-        if let Err(e) = sim.advance(h) {
+        let stepped = match ramped {
+            true => sim.advance_ramped(h, &self.core.input_rates.inputs()?),
+            false => sim.advance(h),
+        };
+        if let Err(e) = stepped {
             self.core.state = State::Error;
             return Err(e);
+        }
+        // The inputs end the step at their ramps' ends, as the simulation took them, and the
+        // derivatives were for this step.
+        if ramped {
+            for i in 0..VARIABLES.len() {
+                let rate = self.core.input_rates.get(i);
+                if rate != 0.0 {
+                    let x = self.core.values.get(i);
+                    self.core.values.set(i, x + rate * h);
+                    self.core.input_rates.set(i, 0.0);
+                }
+            }
         }
         let outputs = sim.outputs();
         // Checked before they are stored, so that a non-finite value is never read back.

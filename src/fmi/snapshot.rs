@@ -8,7 +8,7 @@
 
 use super::state::State;
 use super::values::Values;
-use super::variables::{Causality, VarType, GUID, VARIABLES};
+use super::variables::{index_of, Causality, VarType, Variability, GUID, VARIABLES};
 use crate::design::{self, Design};
 use crate::model::{CurrentProfile, Files, Simulation, SimulationState};
 use serde::{Deserialize, Serialize};
@@ -16,11 +16,12 @@ use sha2::{Digest, Sha256};
 use std::sync::Arc;
 
 const MAGIC: &[u8; 8] = b"DROCTFMU";
-/// The payload's format: 7 adds each rotor's actual blade pitch and, since 5, the current
+/// The payload's format: 9 adds the input derivatives set for the next step; 8 the turbulence
+/// field on two grids; 7 adds each rotor's actual blade pitch and, since 5, the current
 /// profile file's name and the turbulence field's direction; 5 added the design file's name to
 /// 4, which holds each part's state and none of their constants, which the parameters and the
 /// files rebuild (3 held the whole simulation).
-const FORMAT_VERSION: u32 = 8;
+const FORMAT_VERSION: u32 = 9;
 const DIGEST: usize = 32;
 /// No honest payload comes near this; a larger length field is corrupt.
 const MAX_PAYLOAD: u64 = 1 << 30;
@@ -31,6 +32,10 @@ const MAX_PAYLOAD: u64 = 1 << 30;
 pub struct Core {
     pub state: State,
     pub values: Values,
+    /// The derivative fmi2SetRealInputDerivatives set for each input (0 for the others and
+    /// for none), slot by slot as `values`: the next fmi2DoStep ramps the inputs at them and
+    /// then sets them back to 0.
+    pub input_rates: Values,
     /// The String parameter `design_file` ("" for the built-in design).
     pub design_file: String,
     /// The design of the file `design_file` named when it was last read, with that name.
@@ -67,6 +72,7 @@ impl Core {
         Core {
             state: State::Instantiated,
             values: Values::start(),
+            input_rates: Values::zeros(),
             design_file: String::new(),
             design: None,
             current_profile_file: String::new(),
@@ -141,6 +147,8 @@ fn profile_named(
 pub struct Snapshot {
     state: State,
     values: Values,
+    /// The input derivatives that are set, by value reference: none, mostly.
+    input_derivatives: Vec<(u32, f64)>,
     design_file: String,
     current_profile_file: String,
     start_time: f64,
@@ -156,6 +164,12 @@ impl Snapshot {
         Snapshot {
             state: core.state,
             values: core.values.clone(),
+            input_derivatives: VARIABLES
+                .iter()
+                .enumerate()
+                .map(|(i, v)| (v.vr, core.input_rates.get(i)))
+                .filter(|&(_, rate)| rate != 0.0)
+                .collect(),
             design_file: core.design_file.clone(),
             current_profile_file: core.current_profile_file.clone(),
             start_time: core.start_time,
@@ -198,9 +212,15 @@ impl Snapshot {
                 })
             }
         };
+        let mut input_rates = Values::zeros();
+        for &(vr, rate) in &self.input_derivatives {
+            let i = index_of(vr).ok_or_else(|| format!("unknown value reference {vr}"))?;
+            input_rates.set(i, rate);
+        }
         Ok(Core {
             state: self.state,
             values: self.values.clone(),
+            input_rates,
             design_file: self.design_file.clone(),
             design: file.map(|d| (self.design_file.clone(), d)),
             current_profile_file: self.current_profile_file.clone(),
@@ -342,6 +362,21 @@ impl Snapshot {
                 return Err(format!(
                     "corrupt FMU state payload: {} = {x} is not a value it can take",
                     v.name
+                ));
+            }
+        }
+        // Each input derivative of a continuous Real input, once, finite and not 0 (which
+        // fmi2GetFMUstate leaves out).
+        for (k, &(vr, rate)) in self.input_derivatives.iter().enumerate() {
+            let input = index_of(vr).map(|i| &VARIABLES[i]).filter(|v| {
+                v.causality == Causality::Input
+                    && v.ty == VarType::Real
+                    && v.variability == Variability::Continuous
+            });
+            let again = self.input_derivatives[..k].iter().any(|&(w, _)| w == vr);
+            if input.is_none() || again || !rate.is_finite() || rate == 0.0 {
+                return Err(format!(
+                    "corrupt FMU state payload: a derivative {rate} of value reference {vr} is not one an input can have"
                 ));
             }
         }

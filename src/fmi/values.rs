@@ -2,7 +2,9 @@
 //! mapping between those slots and the physics' parameters, inputs and outputs.
 
 use super::variables::{index_of, slot, vr, Start, VARIABLES};
-use crate::model::{GeneratorControl, Inputs, Outputs, Parameters, CABLE_SHAPE_POINTS, PROBES};
+use crate::model::{
+    GeneratorControl, Inputs, OutputRates, Outputs, Parameters, CABLE_SHAPE_POINTS, PROBES,
+};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
@@ -24,6 +26,11 @@ impl Values {
                 })
                 .collect(),
         )
+    }
+
+    /// Every slot 0: the input derivatives before any is set.
+    pub fn zeros() -> Self {
+        Values(vec![0.0; VARIABLES.len()])
     }
 
     /// Slots held: one per table row in every Values the FMU makes.
@@ -69,6 +76,37 @@ impl Values {
         });
         first
     }
+}
+
+/// The first derivative in `r` of the output in `slot`, if it has one (the outputs with
+/// `derivative = true` in the table, which a test holds to this list).
+pub fn output_rate(slot: usize, r: &OutputRates) -> Option<f64> {
+    Some(match slot {
+        slot::DEPTH => r.depth,
+        slot::X => r.x,
+        slot::Y => r.y,
+        slot::ROLL => r.roll,
+        slot::PITCH => r.pitch,
+        slot::YAW => r.yaw,
+        slot::VELOCITY_X => r.velocity_x,
+        slot::VELOCITY_Y => r.velocity_y,
+        slot::DEPTH_RATE => r.depth_rate,
+        slot::ROLL_RATE => r.roll_rate,
+        slot::PITCH_RATE => r.pitch_rate,
+        slot::YAW_RATE => r.yaw_rate,
+        slot::ANCHOR_DISTANCE => r.anchor_distance,
+        slot::CABLE_TENSION_TOP => r.cable_tension_top,
+        slot::CABLE_TENSION_ANCHOR => r.cable_tension_anchor,
+        slot::CAP_X => r.cap.x,
+        slot::CAP_Y => r.cap.y,
+        slot::CAP_DEPTH => r.cap.z,
+        slot::POWER => r.power[0] + r.power[1],
+        slot::POWER_1 => r.power[0],
+        slot::POWER_2 => r.power[1],
+        slot::ROTOR_SPEED_1 => r.rotor_speed[0],
+        slot::ROTOR_SPEED_2 => r.rotor_speed[1],
+        _ => return None,
+    })
 }
 
 /// Calls `put` with the slot and value of every output of `o`.
@@ -163,6 +201,15 @@ include!(concat!(env!("OUT_DIR"), "/values.rs"));
 mod tests {
     use super::*;
     use crate::model::Simulation;
+
+    #[test]
+    fn the_outputs_with_a_derivative_are_the_tables() {
+        let r = OutputRates::default();
+        for (i, v) in VARIABLES.iter().enumerate() {
+            assert_eq!(output_rate(i, &r).is_some(), v.derivative, "{}", v.name);
+        }
+        assert!(VARIABLES.iter().filter(|v| v.derivative).count() >= 20);
+    }
 
     #[test]
     fn a_non_finite_output_is_named() {

@@ -46,6 +46,8 @@ pub struct VariableInfo {
     pub start: Start,
     pub min: f64,
     pub max: f64,
+    /// A continuous Real output with a first time derivative (fmi2GetRealOutputDerivatives).
+    pub derivative: bool,
 }
 
 include!(concat!(env!("OUT_DIR"), "/variables.rs"));

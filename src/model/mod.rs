@@ -14,6 +14,7 @@
 //! - `limits.rs`: the sub-step the rotors need, and the checks that end a step which diverged
 //!   or hit the seabed;
 //! - `outputs.rs`: what an engineer reads off the run, [`Outputs`];
+//! - `rates.rs`: the first time derivatives of the continuous outputs, [`OutputRates`];
 //! - `state.rs`: what an FMU state stores, [`SimulationState`], and the restore from it;
 //! - `static_start.rs`: the static equilibrium the run starts from;
 //! - `testing.rs` (the `testing` feature, never in the FMU): what only the tests use.
@@ -28,6 +29,7 @@ mod layout;
 mod limits;
 mod loads;
 mod outputs;
+mod rates;
 mod state;
 mod static_start;
 #[cfg(feature = "testing")]
@@ -37,6 +39,7 @@ pub use crate::physics::flow::profile::CurrentProfile;
 pub use design_parameters::{values as design_values, DesignValue, Origin};
 pub use interface::{DesignParameter, GeneratorControl, Inputs, Parameters, DESIGN_PARAMETERS};
 pub use outputs::{Outputs, RotorOutputs, CABLE_SHAPE_POINTS, PROBES};
+pub use rates::OutputRates;
 pub use state::SimulationState;
 #[cfg(feature = "testing")]
 pub use testing::Options;
@@ -561,11 +564,57 @@ impl Simulation {
             self.x.previous_rotor_loads = None;
             self.m.rotor_loads_now = None;
         }
+        self.follow_inputs(inputs);
+        Ok(())
+    }
+
+    /// Takes `inputs` without the reset of a jump: the inputs of a ramp's sub-step.
+    fn follow_inputs(&mut self, inputs: Inputs) {
         self.flow.speed = inputs.flow_speed;
         self.flow.set_direction(inputs.flow_direction);
         self.inputs = inputs;
         self.fill_instantly();
         self.apply_generator_inputs();
+    }
+
+    /// [`Simulation::advance`] over `h` with every input ramping from its present value at
+    /// `rates` (per second; the master's fmi2SetRealInputDerivatives): the step is cut into
+    /// the sub-steps `advance` would take, each holding the inputs at their value at its
+    /// middle, the ramp's mean over it; the ramp is continuous, so the rotors' loads keep
+    /// their extrapolation across the sub-steps. At the end the inputs are taken at their
+    /// value at t + h, `x + rate·h`, as [`Simulation::set_inputs`] takes them: an error, and
+    /// nothing changed, if one would leave its declared range by then.
+    pub fn advance_ramped(&mut self, h: f64, rates: &Inputs) -> Result<(), String> {
+        let start = self.inputs.clone();
+        let end = start.ramped(rates, h);
+        end.check_ranges()?;
+        let n = self.substeps(h)?;
+        let dt = h / n as f64;
+        let t0 = self.x.time;
+        // The loads the first sub-step starts from are those of the start's inputs, whether
+        // the last step left them or an FMU state's restore forgot them.
+        if self.m.rotor_loads_now.is_none() {
+            let body = self.body();
+            self.m.rotor_loads_now = Some(self.rotor_loads(t0, &body));
+        }
+        for i in 0..n {
+            self.follow_inputs(start.ramped(rates, (i as f64 + 0.5) * dt));
+            // The last sub-step ends at exactly t + h, as in `advance`.
+            let to = if i + 1 == n {
+                t0 + h
+            } else {
+                t0 + (i + 1) as f64 * dt
+            };
+            self.advance(to - self.x.time)?;
+            self.x.time = to;
+        }
+        // The loads at the end are those of the inputs at the end; the trend that the next
+        // step extrapolates goes on.
+        let (speed, direction) = (self.inputs.flow_speed, self.inputs.flow_direction);
+        self.follow_inputs(end);
+        if self.inputs.flow_speed != speed || self.inputs.flow_direction != direction {
+            self.m.rotor_loads_now = None;
+        }
         Ok(())
     }
 

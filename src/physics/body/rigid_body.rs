@@ -117,6 +117,15 @@ pub fn derivative(s: &BodyState, mass: &MassProperties, load: &Wrench) -> BodyVe
     dx
 }
 
+/// The body-frame acceleration v̇ and angular acceleration ω̇ of a state derivative
+/// ([`derivative`]).
+pub fn accelerations(dx: &BodyVector) -> (Vector3<f64>, Vector3<f64>) {
+    (
+        dx.fixed_rows::<3>(VELOCITY).into_owned(),
+        dx.fixed_rows::<3>(RATE).into_owned(),
+    )
+}
+
 /// A rotor spinning about a body-fixed axis.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Spin {

@@ -323,6 +323,74 @@ impl Cable {
         -q * tension + self.node_loads(top, top_vel, &q, 0.5, &flow.velocity(top, t))
     }
 
+    /// The acceleration of free node `i` under the forces of the present state, the flow
+    /// sampled at `t`: M⁻¹·F with the node's mass split along its tangent and the seabed's
+    /// damper included, the forces the implicit sub-step integrates. The node above the last
+    /// free one is the top, at `top` moving at `top_vel` when given.
+    fn node_acceleration(
+        &self,
+        i: usize,
+        top: Option<(&Vector3<f64>, &Vector3<f64>)>,
+        flow: &Flow,
+        t: f64,
+    ) -> Vector3<f64> {
+        let (pos, vel) = (&self.x.pos, &self.x.vel);
+        let (above, v_above) = match top {
+            Some((p, v)) if i + 1 == self.segments() => (*p, *v),
+            _ => (pos[i + 1], vel[i + 1]),
+        };
+        let (lower, q_lower) = self.segment_tension(&pos[i - 1], &pos[i], &vel[i - 1], &vel[i]);
+        let (upper, q_upper) = self.segment_tension(&pos[i], &above, &vel[i], &v_above);
+        let tangent = (above - pos[i - 1]).normalize();
+        let water = flow.velocity(&pos[i], t);
+        let mut f = q_upper * upper - q_lower * lower
+            + self.node_loads(&pos[i], &vel[i], &tangent, 1.0, &water);
+        if pos[i].z > self.p.seabed_depth {
+            f.z -= self.p.props.seabed_damping * self.p.props.diameter * self.p.l0 * vel[i].z;
+        }
+        let along = tangent * f.dot(&tangent);
+        (f - along) / self.p.mass_normal + along / self.p.mass_tangential
+    }
+
+    /// The time derivative of [`Cable::top_force`] (`ahead` 0) with the top at `top`, moving
+    /// at `top_vel` and accelerating at `top_acc` (earth frame): the force with the node below
+    /// carried along its velocity and its acceleration ([`Cable::node_acceleration`]), the
+    /// top along its own and the flow along time, differenced centrally over ±[`RATE_SPAN`].
+    /// The force is smooth in all of them, so the difference is the chain rule's derivative
+    /// to within ε²; its rounding, |F|·1e-16/ε, is below 1e-7 N/s.
+    pub fn top_force_rate(
+        &self,
+        top: &Vector3<f64>,
+        top_vel: &Vector3<f64>,
+        top_acc: &Vector3<f64>,
+        flow: &Flow,
+        t: f64,
+    ) -> Vector3<f64> {
+        let n = self.segments();
+        let a = self.node_acceleration(n - 1, Some((top, top_vel)), flow, t);
+        let (pb, vb) = (self.x.pos[n - 1], self.x.vel[n - 1]);
+        let at = |e: f64| {
+            let (p, v) = (top + top_vel * e, top_vel + top_acc * e);
+            let (tension, q) = self.segment_tension(&(pb + vb * e), &p, &(vb + a * e), &v);
+            -q * tension + self.node_loads(&p, &v, &q, 0.5, &flow.velocity(&p, t + e))
+        };
+        (at(RATE_SPAN) - at(-RATE_SPAN)) / (2.0 * RATE_SPAN)
+    }
+
+    /// The time derivative of [`Cable::anchor_tension`]: the anchor segment's tension with its
+    /// upper node carried along its velocity and acceleration, differenced as in
+    /// [`Cable::top_force_rate`].
+    pub fn anchor_tension_rate(&self, flow: &Flow, t: f64) -> f64 {
+        let a = self.node_acceleration(1, None, flow, t);
+        let (p, v) = (self.x.pos[1], self.x.vel[1]);
+        let at = |e: f64| {
+            let (tension, _) =
+                self.segment_tension(&self.x.pos[0], &(p + v * e), &self.x.vel[0], &(v + a * e));
+            tension
+        };
+        (at(RATE_SPAN) - at(-RATE_SPAN)) / (2.0 * RATE_SPAN)
+    }
+
     /// Wet weight, drag and seabed spring of a node representing `share` of a segment.
     #[inline]
     fn node_loads(
@@ -755,6 +823,10 @@ const SEABED_SMOOTHING: f64 = 1e-3;
 /// Longest sub-step of the implicit scheme [s]: no stability limit, so an accuracy choice,
 /// for the line's slow transverse swing and the explicit drag.
 pub const IMPLICIT_SUBSTEP: f64 = 0.05;
+
+/// The half span of the central differences of the tension rates [s]: short against every
+/// motion of the line that the body step resolves, long against the rounding of the forces.
+pub const RATE_SPAN: f64 = 1e-3;
 
 /// The slope of [`smooth_penetration`]: the logistic function of p/δ.
 #[inline]
