@@ -117,8 +117,7 @@ pub fn derivative(s: &BodyState, mass: &MassProperties, load: &Wrench) -> BodyVe
     dx
 }
 
-/// The body-frame acceleration v̇ and angular acceleration ω̇ of a state derivative
-/// ([`derivative`]).
+/// The body-frame acceleration and angular acceleration, ν̇ = [v̇; ω̇], of a state's derivative.
 pub fn accelerations(dx: &BodyVector) -> (Vector3<f64>, Vector3<f64>) {
     (
         dx.fixed_rows::<3>(VELOCITY).into_owned(),
