@@ -100,11 +100,11 @@ impl Simulation {
                 // The spin equation, as the step integrates it.
                 let spin_up = (l.hydro_torque - l.generator_torque) / p.inertia;
                 // The internal law's lag (1.4 ms at the seed's rate) settles within every
-                // sub-step: its torque follows K·ω|ω|.
+                // sub-step: its torque follows the law, K·ω|ω| or the rated power's.
                 let torque_rate = if external {
                     torque_rates[k]
                 } else {
-                    2.0 * p.gain * speed.abs() * spin_up
+                    r.torque_law_rate(speed, spin_up)
                 };
                 rotor_speed[k] = spin_up;
                 power[k] = p.efficiency * (torque_rate * speed + l.generator_torque * spin_up);

@@ -164,6 +164,15 @@ impl Rotor {
         }
     }
 
+    /// The time derivative of [`Rotor::torque_law`] at spin `omega` [rad/s] spinning up at
+    /// `spin_up` [rad/s²]: 2K|ω|·ω̇ on the K·ω|ω| law, −Q·ω̇/ω on the rated power's.
+    pub fn torque_law_rate(&self, omega: f64, spin_up: f64) -> f64 {
+        match &self.p.rated {
+            Some(r) if omega > r.speed => -r.torque_law(self.p.gain, omega) / omega * spin_up,
+            _ => 2.0 * self.p.gain * omega.abs() * spin_up,
+        }
+    }
+
     /// The rated control's pitch command after `dt` [s] of the speed `speed` [rad/s], its
     /// integral advanced, with the gains of the pitch `pitch` [rad]; none without rated
     /// control.
