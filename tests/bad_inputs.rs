@@ -1112,6 +1112,23 @@ fn fmu_states() {
         let mut short = Forged::new();
         short.values.pop();
         inconsistent.push(("a value short".into(), short.seal(&blob)));
+        // And input derivatives no fmi2SetRealInputDerivatives can set: of an output, a
+        // parameter, an unknown reference, twice, not finite, or 0 (which a state leaves out).
+        let flow = vr_of("flow_speed");
+        for derivatives in [
+            vec![(vr_of("depth"), 0.1)],
+            vec![(vr_of("solver_step"), 0.1)],
+            vec![(unknown_vrs()[0], 0.1)],
+            vec![(flow, 0.1), (flow, 0.2)],
+            vec![(flow, f64::NAN)],
+            vec![(flow, f64::INFINITY)],
+            vec![(flow, 0.0)],
+        ] {
+            let mut forged = Forged::new();
+            let what = format!("input derivatives {derivatives:?}");
+            forged.input_derivatives = derivatives;
+            inconsistent.push((what, forged.seal(&blob)));
+        }
         // And a design file name no fmi2SetString can give, which fmi2GetString could not hand out.
         let mut nul = Forged::new();
         nul.design_file = "seed\0.toml".into();
@@ -1140,6 +1157,7 @@ fn fmu_states() {
 struct Forged {
     state: State,
     values: Vec<f64>,
+    input_derivatives: Vec<(u32, f64)>,
     design_file: String,
     current_profile_file: String,
     start_time: f64,
@@ -1155,6 +1173,7 @@ impl Forged {
         Forged {
             state: State::Instantiated,
             values: VARIABLES.iter().map(start_value).collect(),
+            input_derivatives: Vec::new(),
             design_file: String::new(),
             current_profile_file: String::new(),
             start_time: 0.0,
@@ -1229,5 +1248,89 @@ fn status_queries() {
             fmi2GetBooleanStatus(c, FMI2_TERMINATED, ptr::null_mut())
         });
     }
+    b.report();
+}
+
+/// fmi2SetRealInputDerivatives and fmi2GetRealOutputDerivatives with what they must refuse, in
+/// each state that allows them: an order other than 1 (FMI 2.0 does not allow 0, and this FMU
+/// ramps to first order), a non-finite derivative, an unknown, non-input, non-Real or repeated
+/// value reference, null arrays, an output without a derivative; and both outside the states
+/// that allow them. A derivative set before is there in every case: the serialized state holds
+/// it, so "changes nothing" includes the ramp. A ramp that would take its input outside its
+/// range by the step's end refuses the step.
+#[test]
+fn derivatives() {
+    let mut b = Battery::new("derivatives");
+    let (flow, depth) = (vr_of("flow_speed"), vr_of("depth"));
+    let others = [
+        (vr_of("depth"), "is not a continuous input"),
+        (vr_of("solver_step"), "is not a continuous input"),
+        (vr_of("cable_segments"), "is a Integer, not a Real"),
+        (unknown_vrs()[0], "unknown value reference"),
+        (flow, "appears twice"),
+    ];
+    let mut out = [0.0; 2];
+    for state in [
+        State::Instantiated,
+        State::InitializationMode,
+        State::StepComplete,
+    ] {
+        let t = Target::new(&format!("derivatives in {state:?}"), state);
+        ok(unsafe { fmi2SetRealInputDerivatives(t.inst, &flow, 1, &1, &0.01) });
+        for (order, word) in [(0, "order[0] is 0"), (2, "order[0] is 2"), (-1, "order[0] is -1")] {
+            b.case("order", &t, Status::Error, &[word], || unsafe {
+                fmi2SetRealInputDerivatives(t.inst, &flow, 1, &order, &0.02)
+            });
+        }
+        for x in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            b.case("non-finite", &t, Status::Error, &["not a finite number"], || unsafe {
+                fmi2SetRealInputDerivatives(t.inst, &flow, 1, &1, &x)
+            });
+        }
+        for (other, word) in others {
+            // The good one first: all or none.
+            let vrs = [flow, other];
+            b.case("value reference", &t, Status::Error, &[word], || unsafe {
+                fmi2SetRealInputDerivatives(t.inst, vrs.as_ptr(), 2, [1, 1].as_ptr(), [0.02, 0.0].as_ptr())
+            });
+        }
+        b.case("null arrays", &t, Status::Error, &["order[]", "null"], || unsafe {
+            fmi2SetRealInputDerivatives(t.inst, &flow, 1, ptr::null(), &0.02)
+        });
+        b.case("null arrays", &t, Status::Error, &["value[]", "null"], || unsafe {
+            fmi2SetRealInputDerivatives(t.inst, &flow, 1, &1, ptr::null())
+        });
+        if state == State::StepComplete {
+            for (vrs, order, word) in [
+                ([depth, depth], 0, "order[1] is 0"),
+                ([depth, depth], 2, "maxOutputDerivativeOrder is 1"),
+                ([depth, flow], 1, "is not an output"),
+                ([depth, vr_of("thrust_1")], 1, "has no output derivative"),
+                ([depth, unknown_vrs()[0]], 1, "unknown value reference"),
+            ] {
+                b.case("output derivative", &t, Status::Error, &[word], || unsafe {
+                    fmi2GetRealOutputDerivatives(t.inst, vrs.as_ptr(), 2, [1, order].as_ptr(), out.as_mut_ptr())
+                });
+            }
+            b.case("null arrays", &t, Status::Error, &["value[]", "null"], || unsafe {
+                fmi2GetRealOutputDerivatives(t.inst, &depth, 1, &1, ptr::null_mut())
+            });
+            // fill_fore at 0.5 would pass 1 within the step.
+            let fill = vr_of("fill_fore");
+            ok(unsafe { fmi2SetRealInputDerivatives(t.inst, &fill, 1, &1, &1.0) });
+            b.case("ramp out of range", &t, Status::Error, &["fill_fore", "would ramp"], || unsafe {
+                fmi2DoStep(t.inst, 0.1, 1.0, FMI2_TRUE)
+            });
+        } else {
+            b.case("state", &t, Status::Error, &["illegal call sequence"], || unsafe {
+                fmi2GetRealOutputDerivatives(t.inst, &depth, 1, &1, out.as_mut_ptr())
+            });
+        }
+    }
+    let t = Target::new("derivatives terminated", State::StepComplete);
+    ok(unsafe { fmi2Terminate(t.inst) });
+    b.case("state", &t, Status::Error, &["illegal call sequence"], || unsafe {
+        fmi2SetRealInputDerivatives(t.inst, &flow, 1, &1, &0.01)
+    });
     b.report();
 }
