@@ -1277,29 +1277,51 @@ fn derivatives() {
     ] {
         let t = Target::new(&format!("derivatives in {state:?}"), state);
         ok(unsafe { fmi2SetRealInputDerivatives(t.inst, &flow, 1, &1, &0.01) });
-        for (order, word) in [(0, "order[0] is 0"), (2, "order[0] is 2"), (-1, "order[0] is -1")] {
+        for (order, word) in [
+            (0, "order[0] is 0"),
+            (2, "order[0] is 2"),
+            (-1, "order[0] is -1"),
+        ] {
             b.case("order", &t, Status::Error, &[word], || unsafe {
                 fmi2SetRealInputDerivatives(t.inst, &flow, 1, &order, &0.02)
             });
         }
         for x in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
-            b.case("non-finite", &t, Status::Error, &["not a finite number"], || unsafe {
-                fmi2SetRealInputDerivatives(t.inst, &flow, 1, &1, &x)
-            });
+            b.case(
+                "non-finite",
+                &t,
+                Status::Error,
+                &["not a finite number"],
+                || unsafe { fmi2SetRealInputDerivatives(t.inst, &flow, 1, &1, &x) },
+            );
         }
         for (other, word) in others {
             // The good one first: all or none.
             let vrs = [flow, other];
             b.case("value reference", &t, Status::Error, &[word], || unsafe {
-                fmi2SetRealInputDerivatives(t.inst, vrs.as_ptr(), 2, [1, 1].as_ptr(), [0.02, 0.0].as_ptr())
+                fmi2SetRealInputDerivatives(
+                    t.inst,
+                    vrs.as_ptr(),
+                    2,
+                    [1, 1].as_ptr(),
+                    [0.02, 0.0].as_ptr(),
+                )
             });
         }
-        b.case("null arrays", &t, Status::Error, &["order[]", "null"], || unsafe {
-            fmi2SetRealInputDerivatives(t.inst, &flow, 1, ptr::null(), &0.02)
-        });
-        b.case("null arrays", &t, Status::Error, &["value[]", "null"], || unsafe {
-            fmi2SetRealInputDerivatives(t.inst, &flow, 1, &1, ptr::null())
-        });
+        b.case(
+            "null arrays",
+            &t,
+            Status::Error,
+            &["order[]", "null"],
+            || unsafe { fmi2SetRealInputDerivatives(t.inst, &flow, 1, ptr::null(), &0.02) },
+        );
+        b.case(
+            "null arrays",
+            &t,
+            Status::Error,
+            &["value[]", "null"],
+            || unsafe { fmi2SetRealInputDerivatives(t.inst, &flow, 1, &1, ptr::null()) },
+        );
         if state == State::StepComplete {
             for (vrs, order, word) in [
                 ([depth, depth], 0, "order[1] is 0"),
@@ -1309,28 +1331,50 @@ fn derivatives() {
                 ([depth, unknown_vrs()[0]], 1, "unknown value reference"),
             ] {
                 b.case("output derivative", &t, Status::Error, &[word], || unsafe {
-                    fmi2GetRealOutputDerivatives(t.inst, vrs.as_ptr(), 2, [1, order].as_ptr(), out.as_mut_ptr())
+                    fmi2GetRealOutputDerivatives(
+                        t.inst,
+                        vrs.as_ptr(),
+                        2,
+                        [1, order].as_ptr(),
+                        out.as_mut_ptr(),
+                    )
                 });
             }
-            b.case("null arrays", &t, Status::Error, &["value[]", "null"], || unsafe {
-                fmi2GetRealOutputDerivatives(t.inst, &depth, 1, &1, ptr::null_mut())
-            });
+            b.case(
+                "null arrays",
+                &t,
+                Status::Error,
+                &["value[]", "null"],
+                || unsafe { fmi2GetRealOutputDerivatives(t.inst, &depth, 1, &1, ptr::null_mut()) },
+            );
             // fill_fore at 0.5 would pass 1 within the step.
             let fill = vr_of("fill_fore");
             ok(unsafe { fmi2SetRealInputDerivatives(t.inst, &fill, 1, &1, &1.0) });
-            b.case("ramp out of range", &t, Status::Error, &["fill_fore", "would ramp"], || unsafe {
-                fmi2DoStep(t.inst, 0.1, 1.0, FMI2_TRUE)
-            });
+            b.case(
+                "ramp out of range",
+                &t,
+                Status::Error,
+                &["fill_fore", "would ramp"],
+                || unsafe { fmi2DoStep(t.inst, 0.1, 1.0, FMI2_TRUE) },
+            );
         } else {
-            b.case("state", &t, Status::Error, &["illegal call sequence"], || unsafe {
-                fmi2GetRealOutputDerivatives(t.inst, &depth, 1, &1, out.as_mut_ptr())
-            });
+            b.case(
+                "state",
+                &t,
+                Status::Error,
+                &["illegal call sequence"],
+                || unsafe { fmi2GetRealOutputDerivatives(t.inst, &depth, 1, &1, out.as_mut_ptr()) },
+            );
         }
     }
     let t = Target::new("derivatives terminated", State::StepComplete);
     ok(unsafe { fmi2Terminate(t.inst) });
-    b.case("state", &t, Status::Error, &["illegal call sequence"], || unsafe {
-        fmi2SetRealInputDerivatives(t.inst, &flow, 1, &1, &0.01)
-    });
+    b.case(
+        "state",
+        &t,
+        Status::Error,
+        &["illegal call sequence"],
+        || unsafe { fmi2SetRealInputDerivatives(t.inst, &flow, 1, &1, &0.01) },
+    );
     b.report();
 }
