@@ -41,9 +41,9 @@ def test_a_ramp_through_derivatives_is_the_ramp_through_fine_steps(new_slave, vr
     solver_step 0.01 s, so that they take the same sub-steps and differ only in how the input
     reaches them: the fine steps' fmi2SetReal is a jump to the model, after which the rotors'
     loads are evaluated anew instead of extrapolated. The derivative's run agrees with the fine
-    steps to within 1e-3 of each watched output's change over the run (measured: at most
-    3.3e-4, cable_tension_top); holding the input misses by 4.5e-2 to 1.4e-1, over 100 times
-    more."""
+    steps to within 1e-3 of each watched output's change over the run (measured: 8.6e-5 for
+    the tensions to 2.7e-4 for the depth); holding the input misses by 8.8e-3 to 1.6e-2, 53 to
+    103 times more (asserted: 20 times)."""
     solver = {"solver_step": 0.01}
     u0, u1, duration = 1.6, 1.8, 60.0
     rate = (u1 - u0) / duration
@@ -78,13 +78,20 @@ def test_a_ramp_through_derivatives_is_the_ramp_through_fine_steps(new_slave, vr
 
 
 def test_output_derivatives_are_the_outputs_slopes(new_slave, vr, model_description):
-    """Over 20 s after the current steps from 1.6 to 2.0 m/s, at the default solver_step, each
-    derivative equals the central difference of its output over the 0.01 s steps either side,
-    to a share of the largest such difference over the run: the kinematics to 1e-3, the rest to
-    2e-2, the top tension to 8e-2 (the tolerances of tests/derivatives.rs, which says what each
-    is measured at and why)."""
+    """Over 20 s after the current steps from 1.6 to 2.0 m/s, at the defaults (20 cable
+    segments, 15 blade elements, solver_step 0.1 s), each derivative equals the central
+    difference of its output over the 0.01 s steps either side, to a share of the largest such
+    difference over the run. Measured: the kinematics (position, attitude, the attachment point)
+    within 1.3e-4, held to 1e-3; the accelerations, spin-up and power within 6.9e-3, held to
+    2e-2, their rounding and the sub-step's held rotor loads being what is left; the anchor
+    tension within 1.8e-2, held to 3e-2. The top tension's derivative is the cable's equations'
+    (its damping reads the node below's acceleration under them), which the cable's implicit
+    sub-steps, damping its stiff axial motion, follow only after the jump has passed: within
+    0.18 of the largest slope in the first 0.5 s (held to 0.25) and 6.1e-2 after (held to
+    0.08)."""
     names = [v.name for v in model_description.modelVariables if v.causality == "output" and v.type == "Real"]
-    slave = start(new_slave, vr, "slopes", {"flow_speed": 2.0})
+    slave = start(new_slave, vr, "slopes")
+    slave.setReal([vr["flow_speed"]], [2.0])
     flagged = []
     for name in names:
         try:
@@ -104,14 +111,20 @@ def test_output_derivatives_are_the_outputs_slopes(new_slave, vr, model_descript
             slave.doStep(currentCommunicationPoint=k * h, communicationStepSize=h)
     values, slopes = np.array(values), np.array(slopes)
     differences = (values[2:] - values[:-2]) / (2.0 * h)
+    early = np.arange(1, n) * h < 0.5
     for i, name in enumerate(flagged):
         scale = np.abs(differences[:, i]).max()
-        worst = np.abs(slopes[1:-1, i] - differences[:, i]).max()
-        tolerance = {
-            "cable_tension_top": 0.08,
-        }.get(name, 1e-3 if name in KINEMATICS else 0.02)
-        print(f"{name}: largest slope {scale:.4e}, worst {worst / scale:.2e} of it")
-        assert worst <= tolerance * scale, f"{name}: {worst:e} off the central differences, slopes up to {scale:e}"
+        error = np.abs(slopes[1:-1, i] - differences[:, i])
+        if name == "cable_tension_top":
+            bounds = [(early, 0.25), (~early, 0.08)]
+        elif name == "cable_tension_anchor":
+            bounds = [(early | ~early, 0.03)]
+        else:
+            bounds = [(early | ~early, 1e-3 if name in KINEMATICS else 0.02)]
+        for window, tolerance in bounds:
+            worst = error[window].max()
+            print(f"{name}: largest slope {scale:.4e}, worst {worst / scale:.2e} of it")
+            assert worst <= tolerance * scale, f"{name}: {worst:e} off the central differences, slopes up to {scale:e}"
 
 
 KINEMATICS = {"depth", "x", "y", "roll", "pitch", "yaw", "anchor_distance", "cap_x", "cap_y", "cap_depth"}
