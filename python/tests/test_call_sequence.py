@@ -109,15 +109,13 @@ def test_communication_point_must_match_the_instance_time(new_slave, vr, log_cat
 
 
 def test_capabilities_declared_false_are_errors_with_a_reason(new_slave, vr, log_categories):
+    # The input and output derivatives, declared since, are test_derivatives.py's.
     slave = started(new_slave, vr, "capabilities")
-    for call in (
-        lambda: slave.getDirectionalDerivative([vr["depth"]], [vr["flow_speed"]], [1.0]),
-        lambda: slave.setRealInputDerivatives([vr["flow_speed"]], [1], [0.1]),
-        lambda: slave.getRealOutputDerivatives([vr["depth"]], [1]),
-    ):
-        before = len(LOG)
-        expect_error(call, "capabilities", log_categories)
-        assert any("false" in r.message or "0" in r.message for r in LOG[before:])
+    before = len(LOG)
+    expect_error(
+        lambda: slave.getDirectionalDerivative([vr["depth"]], [vr["flow_speed"]], [1.0]), "capabilities", log_categories
+    )
+    assert any("providesDirectionalDerivative is false" in r.message for r in LOG[before:])
 
 
 def test_unknown_log_category_refused(new_slave, log_categories):
