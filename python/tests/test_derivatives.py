@@ -37,7 +37,7 @@ def test_a_ramp_through_derivatives_is_the_ramp_through_fine_steps(new_slave, vr
     """flow_speed 1.6 -> 1.8 m/s over 60 s: 1 s steps with its derivative set before each,
     against 0.01 s steps each with the ramp's value at its middle set (the ramp's mean over the
     step, as each of the derivative's sub-steps takes it), and against 1 s steps holding the
-    ramp's value at each step's start (a master without derivatives). Both ramped runs take
+    ramp's value at each step's start (a master without derivatives). All three take
     solver_step 0.01 s, so that they take the same sub-steps and differ only in how the input
     reaches them: the fine steps' fmi2SetReal is a jump to the model, after which the rotors'
     loads are evaluated anew instead of extrapolated. The derivative's run agrees with the fine
