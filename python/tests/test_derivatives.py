@@ -181,3 +181,53 @@ def test_bad_calls_are_refused_and_change_nothing(new_slave, vr, log_categories)
     expect_error(lambda: slave.setRealInputDerivatives([fs], [1], [0.1]), name, log_categories)
     # After fmi2Terminate the outputs and their derivatives stay readable.
     assert np.isfinite(slave.getRealOutputDerivatives([vr["depth"]], [1])[0])
+
+
+def test_with_rated_control_the_power_derivative_follows_the_law_it_is_on(new_slave, vr):
+    """generator_control 3, the current stepped from 1.9 to 2.0 m/s: the rotors spin up past the
+    rated speed, where the generators hold rated_power (500 kW each), and slow back under it as
+    the pitch loop acts. Held, the power's derivative is 0 (measured 3e-3 W/s); on the K w^2 law
+    it is the central difference's to 3e-2 of the largest (measured 2.4e-2, where the dynamic
+    wake's update every wake_interval, 0.3 s, steps the rotors' loads: the power's slopes here
+    are 40 times smaller than after the default run's jump, the wake's steps no smaller). Where the speed
+    crosses the rated speed the power has a corner, and the derivative is that of the branch
+    the speed is on: the differences within two steps of it are left out."""
+    slave = new_slave("rated slopes")
+    slave.setupExperiment(startTime=0.0)
+    slave.setInteger([vr["generator_control"]], [3])
+    slave.setReal([vr["flow_speed"]], [1.9])
+    slave.enterInitializationMode()
+    slave.exitInitializationMode()
+    slave.setReal([vr["flow_speed"]], [2.0])
+    rated = slave.getReal([vr["rated_power"]])[0]
+    refs = [vr["power_1"], vr["rotor_speed_1"]]
+    h, n = 0.01, 1500
+    values, slopes = [], []
+    for k in range(n + 1):
+        values.append(slave.getReal(refs))
+        slopes.append(slave.getRealOutputDerivatives(refs, [1, 1]))
+        if k < n:
+            slave.doStep(currentCommunicationPoint=k * h, communicationStepSize=h)
+    values, slopes = np.array(values), np.array(slopes)
+    held = values[:, 0] > rated * (1 - 1e-6)
+    assert held.any() and (~held).any(), "the run reaches rated power and leaves it"
+    differences = (values[2:] - values[:-2]) / (2.0 * h)
+    inner = slopes[1:-1]
+    # Each inner sample k with its stencil k +- 1 and one step more on either side on one
+    # branch: the step after the corner still carries the generator's lag and the pitch's turn.
+    far = np.ones(n - 1, dtype=bool)
+    for corner in np.flatnonzero(held[1:] != held[:-1]):
+        far[max(corner - 3, 0) : corner + 3] = False
+    one_branch = far
+    on_rated, on_law = one_branch & held[1:-1], one_branch & ~held[1:-1]
+    assert np.abs(inner[on_rated, 0]).max() <= 1e-6 * rated
+    scale = np.abs(differences[on_law, 0]).max()
+    worst = np.abs(inner[on_law, 0] - differences[on_law, 0]).max()
+    print(f"power_1 on the law: largest slope {scale:.4e}, worst {worst / scale:.2e} of it")
+    assert worst <= 0.03 * scale
+    # The spin-up has no corner: the speed's derivative holds across it (measured 2.1e-2, in
+    # the first step after the jump).
+    scale = np.abs(differences[:, 1]).max()
+    worst = np.abs(inner[:, 1] - differences[:, 1]).max()
+    print(f"rotor_speed_1: largest slope {scale:.4e}, worst {worst / scale:.2e} of it")
+    assert worst <= 0.03 * scale
