@@ -240,6 +240,9 @@ def test_ctrl_c_keeps_the_finished_cases_and_a_rerun_resumes(fmu_path, tmp_path)
         text=True,
         env=os.environ | {"MPLBACKEND": "Agg"},
         start_new_session=True,
+        # A shell's background job inherits SIGINT ignored, and Python then keeps ignoring it:
+        # give the sweep the disposition of a terminal's foreground job.
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
     )
     try:
         deadline = time.monotonic() + 60
