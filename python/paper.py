@@ -588,20 +588,27 @@ def plot_fig3(runs, path, design_label):
     finish(fig, axes, f"Fig. 3: constant flow speeds, 50/50 fills, open loop ({design_label})", path)
 
 
-def plot_fig4(runs, path, design_label):
+def closed_loop_axes(runs, series):
+    """A figure of four panels over time, one line per flow speed: depth against DEPTH_REF on the
+    first, each of the three `series` (a run's samples -> values) on the others."""
     fig, axes = plt.subplots(4, 1, figsize=(10, 10.5), sharex=True)
     for flow, colour in zip(FLOWS, colours(len(FLOWS))):
         r = runs[flow]
         t = r["time"] / 60
         label = f"{flow:.1f} m/s"
-        axes[0].plot(t, r["depth"], color=colour, lw=1, label=label)
-        axes[1].plot(t, deg(r["pitch"]), color=colour, lw=1, label=label)
-        axes[2].plot(t, kw(r["power"]), color=colour, lw=1, label=label)
-        axes[3].plot(t, 100 * r["fill_fore_actual"], color=colour, lw=1, label=label)
+        for ax, values in zip(axes, [lambda r: r["depth"], *series]):
+            ax.plot(t, values(r), color=colour, lw=1, label=label)
     axes[0].axhline(DEPTH_REF, color="k", lw=0.8, ls="--", label="depth_ref")
     axes[0].invert_yaxis()
     axes[0].set_ylabel("depth [m]")
     axes[0].set_title(f"Depth (axis points down), reference {DEPTH_REF:g} m dashed", fontsize=9)
+    return fig, axes
+
+
+def plot_fig4(runs, path, design_label):
+    fig, axes = closed_loop_axes(
+        runs, [lambda r: deg(r["pitch"]), lambda r: kw(r["power"]), lambda r: 100 * r["fill_fore_actual"]]
+    )
     axes[1].set_ylabel("pitch [°]")
     axes[1].set_title("Pitch, positive nose up", fontsize=9)
     axes[2].set_ylabel("power [kW]")
@@ -614,19 +621,10 @@ def plot_fig4(runs, path, design_label):
 
 
 def plot_rated(runs, path, design_label):
-    fig, axes = plt.subplots(4, 1, figsize=(10, 10.5), sharex=True)
-    for flow, colour in zip(FLOWS, colours(len(FLOWS))):
-        r = runs[flow]
-        t = r["time"] / 60
-        label = f"{flow:.1f} m/s"
-        axes[0].plot(t, r["depth"], color=colour, lw=1, label=label)
-        axes[1].plot(t, kw(r["power_1"]), color=colour, lw=1, label=label)
-        axes[2].plot(t, kw(r["thrust_1"]), color=colour, lw=1, label=label)
-        axes[3].plot(t, deg(r["blade_pitch_actual_1"]), color=colour, lw=1, label=label)
-    axes[0].axhline(DEPTH_REF, color="k", lw=0.8, ls="--", label="depth_ref")
-    axes[0].invert_yaxis()
-    axes[0].set_ylabel("depth [m]")
-    axes[0].set_title(f"Depth (axis points down), reference {DEPTH_REF:g} m dashed", fontsize=9)
+    fig, axes = closed_loop_axes(
+        runs,
+        [lambda r: kw(r["power_1"]), lambda r: kw(r["thrust_1"]), lambda r: deg(r["blade_pitch_actual_1"])],
+    )
     axes[1].axhline(RATED_POWER / 1e3, color="k", lw=0.8, ls="--", label="rated_power")
     axes[1].set_ylabel("power [kW]")
     axes[1].set_title("Electrical power of generator 1, rated power dashed", fontsize=9)
