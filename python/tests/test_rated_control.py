@@ -3,8 +3,10 @@
 Above the speed where the K w^2 law reaches `rated_power`, the generators hold that power and a
 PI on the rotors' mean speed pitches both rotors' blades towards feather (src/physics/rotor/
 rated_control.rs). The issue's case: 500 kW at 2.2 m/s, the last 10 minutes of 20 within 2 % of
-500 kW with the blades pitched; below rated the law alone; a slow ramp through rated without
-chatter; an FMU state resumed bit for bit; a rated power the rotor cannot reach refused.
+500 kW with the blades pitched; below rated the law alone with the blades at the fine pitch (the
+pitch of the most torque, 0.029 rad for the FAU blade); a slow ramp through rated without chatter;
+no ringing near rated in turbulence; an FMU state resumed bit for bit; a rated power the rotor
+cannot reach refused.
 """
 
 import numpy as np
@@ -17,10 +19,11 @@ RATED = 500e3
 RECORD = ["power_1", "power_2", "blade_pitch_actual_1", "blade_pitch_actual_2", "rotor_speed_1", "thrust_1", "depth"]
 
 
-def start(new_slave, vr, name, reals, mode=3):
+def start(new_slave, vr, name, reals, mode=3, depth_control=False):
     slave = new_slave(name)
     slave.setupExperiment(startTime=0.0)
     slave.setInteger([vr["generator_control"]], [mode])
+    slave.setBoolean([vr["depth_control"]], [depth_control])
     for key, value in reals.items():
         slave.setReal([vr[key]], [value])
     slave.enterInitializationMode()
@@ -58,26 +61,36 @@ def test_rated_power_holds_at_2_2_m_s_with_the_blades_pitched(new_slave, vr, int
     assert r["thrust_1"][last].mean() < 0.85 * law["thrust_1"][last].mean()
 
 
-def test_below_rated_it_is_the_law(new_slave, vr):
+def test_below_rated_it_is_the_law_at_the_fine_pitch(new_slave, vr):
     rated = run(start(new_slave, vr, "below3", {"flow_speed": 1.6, "rated_power": RATED}), vr, 0.0, 300.0)
-    law = run(start(new_slave, vr, "below1", {"flow_speed": 1.6}, mode=1), vr, 0.0, 300.0)
-    assert (rated["blade_pitch_actual_1"] == 0.0).all()
+    fine = rated["blade_pitch_actual_1"][0]
+    # The FAU blade's torque at the rated point peaks between 0.02 and 0.03 rad (dQ/dtheta in
+    # docs/physics.md, "Rated-power control"); the blades hold there below rated.
+    assert 0.02 < fine < 0.03
+    assert (rated["blade_pitch_actual_1"] == fine).all()
     assert rated["power_1"].max() < 0.7 * RATED
+    pitched = {"flow_speed": 1.6, "blade_pitch_1": fine, "blade_pitch_2": fine}
+    law = run(start(new_slave, vr, "below1", pitched, mode=1), vr, 0.0, 300.0)
+    at_zero = run(start(new_slave, vr, "below0", {"flow_speed": 1.6}, mode=1), vr, 0.0, 300.0)
+    # The fine pitch is the FAU blade's best: more power than at 0 (3.3 % for an isolated rotor).
+    assert rated["power_1"][-60:].mean() > 1.02 * at_zero["power_1"][-60:].mean()
     np.testing.assert_allclose(rated["power_1"], law["power_1"], rtol=1e-9)
     np.testing.assert_allclose(rated["depth"], law["depth"], rtol=1e-9)
 
 
 def test_a_slow_ramp_through_rated_does_not_chatter(new_slave, vr):
-    """flow_speed 1.6 -> 2.2 m/s over 900 s, then held: the pitch leaves 0 once, where the power
-    reaches rated, rises with the flow without turning back, and the power then stays at rated."""
+    """flow_speed 1.6 -> 2.2 m/s over 900 s, then held: the pitch leaves the fine pitch once,
+    where the power reaches rated, rises with the flow without turning back, and the power then
+    stays at rated."""
     ramp = lambda t: {"flow_speed": 1.6 + 0.6 * min(t, 900.0) / 900.0}  # noqa: E731
     slave = start(new_slave, vr, "ramp", {"flow_speed": 1.6, "rated_power": RATED})
     r = run(slave, vr, 0.0, 1200.0, inputs=ramp)
     pitch, power = r["blade_pitch_actual_1"], r["power_1"]
-    pitched = np.nonzero(pitch > 0.0)[0]
+    fine = pitch[0]
+    pitched = np.nonzero(pitch > fine)[0]
     first = pitched[0]
-    assert (pitch[first:] > 0.0).all(), "the pitch went back to 0 after leaving it"
-    assert power[first - 1] > 0.98 * RATED, f"the pitch left 0 at {power[first - 1] / 1e3:.1f} kW"
+    assert (pitch[first:] > fine).all(), "the pitch went back to the fine pitch after leaving it"
+    assert power[first - 1] > 0.98 * RATED, f"the pitch left the fine pitch at {power[first - 1] / 1e3:.1f} kW"
     # One overshoot as the rotor passes rated, then the pitch follows the rising flow: the
     # pitch's direction turns at most twice by more than 1e-4 rad a second, and never back by
     # more than 0.2 degrees.
@@ -89,6 +102,31 @@ def test_a_slow_ramp_through_rated_does_not_chatter(new_slave, vr):
     after = r["time"] > r["time"][first] + 30.0
     assert np.abs(power[after] - RATED).max() < 0.01 * RATED
     assert pitch[-1] > 0.1
+
+
+def fast_part(x, h, cutoff=1.0 / 30.0):
+    """x without its content below `cutoff` [Hz]: the band the pitch loop rang in (13-15 s)."""
+    spectrum = np.fft.rfft(x - x.mean())
+    spectrum[np.fft.rfftfreq(len(x), h) < cutoff] = 0.0
+    return np.fft.irfft(spectrum, len(x))
+
+
+@pytest.mark.parametrize("flow, window, bound", [(1.8, (0.0, 120.0), 0.2), (2.0, (120.0, 600.0), 0.2)])
+def test_the_pitch_loop_does_not_ring_near_rated_in_turbulence(new_slave, vr, flow, window, bound):
+    """Fig. 4's closed loop (depth control to 75 m, TI 10 %, seed 1) near rated. Pitching from
+    0, where the FAU blade's torque still rises with pitch, the loop rang with a 13-15 s period:
+    1.43 deg standard deviation above 1/30 Hz at 1.8 m/s in the first 2 minutes, 0.54 deg at
+    2.0 m/s over 120-600 s. From the fine pitch 0.02 and 0.08 deg."""
+    reals = {"flow_speed": flow, "rated_power": RATED, "turbulence_intensity": 0.1, "depth_ref": 75.0}
+    slave = start(new_slave, vr, f"ring{flow}", reals, depth_control=True)
+    h = 0.5
+    r = run(slave, vr, 0.0, window[1], h=h)
+    inside = r["time"] > window[0]
+    pitch = np.degrees(r["blade_pitch_actual_1"][inside])
+    # The rotor passed rated in the window: the loop pitched the blades.
+    assert pitch.max() > pitch.min() + 0.05, f"pitch {pitch.min():.2f}-{pitch.max():.2f} deg"
+    ringing = fast_part(pitch, h).std()
+    assert ringing < bound, f"{ringing:.2f} deg above 1/30 Hz"
 
 
 def test_an_fmu_state_resumes_the_rated_control_bit_for_bit(new_slave, vr):

@@ -241,9 +241,9 @@ impl Rotor {
             held_water: Some(&water),
             ..*motion
         };
-        // Rated control finds its pitch below, from the blades at rest.
-        if self.p.rated.is_some() {
-            self.x.pitch = 0.0;
+        // Rated control finds its pitch in `balance_rated`, from the blades at fine pitch.
+        if let Some(r) = &self.p.rated {
+            self.x.pitch = r.min_pitch;
         }
         let v = -self.hub_flow(motion).x;
         let tip = self.p.geometry.tip;

@@ -3,10 +3,17 @@
 //! rated the generator follows its K·ω|ω| law; where that law's electrical power would pass the
 //! rated power P, the torque holds the power instead, τ = P/(η·ω), the two meeting at the rated
 //! speed ω_r = (P/(η·K))^(1/3); and a PI on the speed error e = ω − ω_r turns the blades towards
-//! feather, θ = Kp(θ)·e + θ_I with θ_I' = Ki(θ)·e, both clamped to [0, θ_max]. The clamp of the
-//! integral is the anti-windup: below rated e < 0 holds θ_I and θ at 0, so the regions meet
-//! without a switch (the torque is continuous at ω_r and the pitch leaves 0 continuously), and
-//! nothing chatters at the boundary.
+//! feather, θ = Kp(θ)·e + θ_I with θ_I' = Ki(θ)·e, both clamped to [θ_fine, θ_max]. The clamp of
+//! the integral is the anti-windup: below rated e < 0 holds θ_I and θ at θ_fine, so the regions
+//! meet without a switch (the torque is continuous at ω_r and the pitch leaves θ_fine
+//! continuously), and nothing chatters at the boundary.
+//!
+//! The fine pitch θ_fine is the pitch of the most torque at the rated point, where ∂Q/∂θ = 0
+//! (0 if pitching from 0 already sheds torque). The FAU blade's torque peaks at about
+//! +0.03 rad: from 0 its first 0.03 rad of pitch add torque (∂Q/∂θ = +5.9e5 N m/rad at 0), so a
+//! loop that pitched from 0 met positive feedback at every gust through rated and rang with its
+//! own period (15 s). Below rated the fine pitch also gives the most power at the law's speed:
+//! at 1.6 m/s 324.2 kW against 313.8 kW at 0 (the FAU blade's Cp is highest there).
 //!
 //! The gains come from pole placement on the rotor's speed, linearised about the rated operating
 //! line: J·Δω' = (∂Q/∂ω − ∂τ/∂ω)·Δω + ∂Q/∂θ·Δθ with τ = P/(η·ω), so A = (∂Q/∂ω + Q_r/ω_r)/J and
@@ -19,7 +26,7 @@
 //!
 //! Left out: a low-pass filter on the measured speed (the rotor's speed here carries no
 //! drivetrain or sensor noise), set-point smoothing between the torque and pitch loops, and
-//! peak shaving: the pitch stays at 0 below rated.
+//! peak shaving: the pitch stays at θ_fine below rated.
 
 use super::bem::brent;
 use super::Rotor;
@@ -52,7 +59,8 @@ pub struct RatedControl {
     pub power: f64,
     pub speed: f64,
     pub torque: f64,
-    /// The pitch loop's upper limit [rad]; its lower one is 0.
+    /// The pitch loop's limits [rad]: the fine pitch, held below rated, and the feathered end.
+    pub min_pitch: f64,
     pub max_pitch: f64,
     /// (pitch [rad], Kp [s], Ki [1]) at every schedule step, in rising pitch.
     schedule: Vec<(f64, f64, f64)>,
@@ -73,15 +81,31 @@ impl RatedControl {
         let torque = power / (p.efficiency * speed);
         let mut r = rotor.clone();
         r.p.rated = None;
+        let unreachable = || {
+            format!(
+                "rated control: no current speed within {}–{} m/s brings the rotor to {:.0} kW at \
+                 {speed:.3} rad/s with a blade pitch that sheds torque as it grows",
+                SEARCH_SPEEDS.0,
+                SEARCH_SPEEDS.1,
+                power / 1e3
+            )
+        };
+        let min_pitch = r
+            .fine_pitch(speed, torque, max_pitch)
+            .ok_or_else(unreachable)?;
         let mut schedule = Vec::new();
         let mut pitch = 0.0;
         while pitch <= max_pitch + 1e-12 {
+            // Just above the fine pitch ∂Q/∂θ is near 0 and the gains would be unbounded: the
+            // first point's gains hold down to θ_fine instead.
+            if pitch < min_pitch + 0.5 * SCHEDULE_STEP {
+                pitch += SCHEDULE_STEP;
+                continue;
+            }
             let Some(current) = r.rated_current(speed, pitch, torque) else {
                 break;
             };
-            let dq_dtheta = (r.steady_torque(current, speed, pitch + PITCH_DELTA)
-                - r.steady_torque(current, speed, pitch - PITCH_DELTA))
-                / (2.0 * PITCH_DELTA);
+            let dq_dtheta = r.pitch_sensitivity(current, speed, pitch);
             let dw = SPEED_DELTA * speed;
             let dq_domega = (r.steady_torque(current, speed + dw, pitch)
                 - r.steady_torque(current, speed - dw, pitch))
@@ -89,13 +113,8 @@ impl RatedControl {
             let a = (dq_domega + torque / speed) / p.inertia;
             let b = dq_dtheta / p.inertia;
             if !(b < 0.0) {
-                // Pitching sheds no torque here. Below the first point that it does (the
-                // FAU blade's torque peaks at about +0.03 rad) the first gains hold; past the
-                // points that it does, the schedule ends.
-                if schedule.is_empty() {
-                    pitch += SCHEDULE_STEP;
-                    continue;
-                }
+                // Past the fine pitch pitching sheds torque until the blade stalls the
+                // other way: there the schedule ends.
                 break;
             }
             let kp = -(2.0 * DAMPING * NATURAL_FREQUENCY + a) / b;
@@ -104,18 +123,13 @@ impl RatedControl {
             pitch += SCHEDULE_STEP;
         }
         if schedule.is_empty() {
-            return Err(format!(
-                "rated control: no current speed within {}–{} m/s brings the rotor to {:.0} kW at \
-                 {speed:.3} rad/s with a blade pitch that sheds torque as it grows",
-                SEARCH_SPEEDS.0,
-                SEARCH_SPEEDS.1,
-                power / 1e3
-            ));
+            return Err(unreachable());
         }
         Ok(RatedControl {
             power,
             speed,
             torque,
+            min_pitch,
             max_pitch,
             schedule,
         })
@@ -180,9 +194,9 @@ impl Rotor {
         let r = self.p.rated.as_deref()?;
         let error = speed - r.speed;
         let (kp, ki) = r.gains(pitch);
-        let integral = (self.x.pitch_integral + ki * error * dt).clamp(0.0, r.max_pitch);
+        let integral = (self.x.pitch_integral + ki * error * dt).clamp(r.min_pitch, r.max_pitch);
         self.x.pitch_integral = integral;
-        Some((kp * error + integral).clamp(0.0, r.max_pitch))
+        Some((kp * error + integral).clamp(r.min_pitch, r.max_pitch))
     }
 
     /// The PI's integral part [rad].
@@ -190,14 +204,14 @@ impl Rotor {
         self.x.pitch_integral
     }
 
-    /// With rated control, after [`Rotor::balance`] at zero pitch: if the law's balance lies
-    /// above the rated speed, the pitch where the rotor holds the rated speed and torque in
-    /// `motion`, with the integral that commands it; a rotor below rated keeps its balance.
+    /// With rated control, after [`Rotor::balance`] at the fine pitch: if the law's balance
+    /// lies above the rated speed, the pitch where the rotor holds the rated speed and torque
+    /// in `motion`, with the integral that commands it; a rotor below rated keeps its balance.
     pub(super) fn balance_rated(&mut self, motion: &BodyMotion) {
         let Some(r) = self.p.rated.clone() else {
             return;
         };
-        self.x.pitch_integral = 0.0;
+        self.x.pitch_integral = r.min_pitch;
         if self.x.speed <= r.speed {
             return;
         }
@@ -207,7 +221,7 @@ impl Rotor {
             self.settle_wake(motion);
             self.loads(motion).hydro_torque - r.torque
         };
-        let (lo, hi) = (0.0, r.max_pitch);
+        let (lo, hi) = (r.min_pitch, r.max_pitch);
         let (flo, fhi) = (excess(lo), excess(hi));
         let pitch = if fhi >= 0.0 {
             hi
@@ -252,6 +266,42 @@ impl Rotor {
         self.x.azimuth = 0.0;
         self.settle_wake(&motion);
         self.loads(&motion).hydro_torque
+    }
+
+    /// ∂Q/∂θ [N m/rad] of this rotor in a uniform `current` [m/s] at `speed` and `pitch`.
+    fn pitch_sensitivity(&mut self, current: f64, speed: f64, pitch: f64) -> f64 {
+        (self.steady_torque(current, speed, pitch + PITCH_DELTA)
+            - self.steady_torque(current, speed, pitch - PITCH_DELTA))
+            / (2.0 * PITCH_DELTA)
+    }
+
+    /// The fine pitch [rad] for the rated `speed` and `torque`: the pitch within
+    /// [0, `max_pitch`] of the most torque in the current that gives `torque` there, where
+    /// ∂Q/∂θ = 0; 0 if pitching from 0 sheds torque already; none if no pitch does.
+    fn fine_pitch(&mut self, speed: f64, torque: f64, max_pitch: f64) -> Option<f64> {
+        let mut slope = |pitch: f64| {
+            let current = self.rated_current(speed, pitch, torque)?;
+            Some(self.pitch_sensitivity(current, speed, pitch))
+        };
+        let mut lo = (0.0, slope(0.0)?);
+        if lo.1 < 0.0 {
+            return Some(0.0);
+        }
+        while lo.0 < max_pitch {
+            let pitch = (lo.0 + SCHEDULE_STEP).min(max_pitch);
+            let s = slope(pitch)?;
+            if s < 0.0 {
+                return Some(brent(
+                    |p| slope(p).unwrap_or(f64::NAN),
+                    lo.0,
+                    pitch,
+                    lo.1,
+                    s,
+                ));
+            }
+            lo = (pitch, s);
+        }
+        None
     }
 
     /// The uniform current [m/s] in which this rotor at `speed` and `pitch` turns with the
@@ -309,8 +359,9 @@ mod tests {
             // s² − (A + B·Kp)s − B·Ki: the constant term is ω_n².
             assert!((-b * ki - NATURAL_FREQUENCY.powi(2)).abs() < 1e-9);
         }
-        // The FAU blade's torque peaks a little above 0: the schedule starts past it.
-        assert!(c.schedule()[0].0 > 0.0 && c.schedule()[0].0 <= 0.1);
+        // The FAU blade's torque peaks a little above 0: the schedule starts half a step past it.
+        assert!(c.schedule()[0].0 >= c.min_pitch + 0.5 * SCHEDULE_STEP);
+        assert!(c.schedule()[0].0 <= 0.1);
         // Feathering takes more current to hold the rated torque.
         let v0 = probe.rated_current(c.speed, 0.1, c.torque).unwrap();
         let v1 = probe.rated_current(c.speed, 0.2, c.torque).unwrap();
@@ -319,5 +370,21 @@ mod tests {
         let (kp_mid, _) = c.gains(0.5 * (c.schedule()[0].0 + c.schedule()[1].0));
         let (kp1, _) = (c.schedule()[1].1, ());
         assert!((kp_mid - 0.5 * (kp0 + kp1)).abs() < 1e-9 * kp0.abs().max(1.0));
+    }
+
+    #[test]
+    fn the_fine_pitch_is_the_torque_peak_at_rated() {
+        let mut r = rotor();
+        let c = RatedControl::design(&r, 500e3, 1.4).unwrap();
+        // From the table of ∂Q/∂θ at the rated point: +2.8e5 N m/rad at 0.02, −1.0e5 at 0.03.
+        assert!(c.min_pitch > 0.02 && c.min_pitch < 0.03, "{}", c.min_pitch);
+        let v = r.rated_current(c.speed, c.min_pitch, c.torque).unwrap();
+        let peak = r.steady_torque(v, c.speed, c.min_pitch);
+        for d in [-0.01, -0.002, 0.002, 0.01] {
+            assert!(r.steady_torque(v, c.speed, c.min_pitch + d) < peak, "{d}");
+        }
+        assert!(r.pitch_sensitivity(v, c.speed, c.min_pitch).abs() < 1e-6 * c.torque);
+        // Its gains are those of the schedule's first point.
+        assert_eq!(c.gains(c.min_pitch), (c.schedule()[0].1, c.schedule()[0].2));
     }
 }
