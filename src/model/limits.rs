@@ -49,7 +49,7 @@ impl Simulation {
         let mean = self.flow.mean_speed(depth, self.x.time);
         let speed = mean * (1.0 + 3.0 * sigma_u) + self.flow.wave_speed_bound(depth);
         let limit = p.solver_step.min(HELD_LOAD_REACH / speed);
-        if !(limit >= MIN_SUBSTEP) {
+        if limit.is_nan() || limit < MIN_SUBSTEP {
             return Err(format!(
                 "a sub-step of {limit:.3e} s (the flow the body meets is {mean:.3e} m/s) is below the {MIN_SUBSTEP} s of the shortest solver_step"
             ));

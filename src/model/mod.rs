@@ -857,7 +857,7 @@ fn mass_properties(constants: &Constants, fills: [f64; 2]) -> MassProperties {
 
 /// The sea of `parameters`, if they ask for one.
 fn wave_spec(p: &Parameters) -> Option<WaveSpec> {
-    (p.wave_height > 0.0).then(|| WaveSpec {
+    (p.wave_height > 0.0).then_some(WaveSpec {
         significant_height: p.wave_height,
         peak_period: p.wave_period,
         gamma: p.wave_gamma,

@@ -12,6 +12,7 @@
 //!   chord, ρπb² along it, ρπ(a² − b²)²/8 in rotation about the span (the wing, a = c/2, b = t/2);
 //! - axial: the tank as a prolate spheroid of its slenderness, k₁ρV with Lamb's k₁ (Newman
 //!   table 4.3 formula via the eccentricity); a nacelle as a disc of its outer radius, (8/3)ρR³.
+//!
 //! Strip theory neglects the 3-D relief at the ends: it overestimates the transverse added mass
 //! of the short nacelles (L/D = 0.67) and of the AR-6 wing.
 //!

@@ -112,7 +112,7 @@ impl RatedControl {
                 / (2.0 * dw);
             let a = (dq_domega + torque / speed) / p.inertia;
             let b = dq_dtheta / p.inertia;
-            if !(b < 0.0) {
+            if b.is_nan() || b >= 0.0 {
                 // Past the fine pitch pitching sheds torque until the blade stalls the
                 // other way: there the schedule ends.
                 break;
