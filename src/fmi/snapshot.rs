@@ -16,13 +16,14 @@ use sha2::{Digest, Sha256};
 use std::sync::Arc;
 
 const MAGIC: &[u8; 8] = b"DROCTFMU";
-/// The payload's format: 10 adds the input derivatives set for the next step; 9 each rotor's
+/// The payload's format: 11 holds the rated control's one integral in the assembly instead of
+/// one per rotor; 10 adds the input derivatives set for the next step; 9 each rotor's
 /// rated-control integral; 8 the turbulence field's record and the rotors' layout in its spec;
 /// 7 each rotor's actual blade pitch and, since 5, the current profile file's name and the
 /// turbulence field's direction; 5 added the design file's name to 4, which holds each part's
 /// state and none of their constants, which the parameters and the files rebuild (3 held the
 /// whole simulation).
-const FORMAT_VERSION: u32 = 10;
+const FORMAT_VERSION: u32 = 11;
 const DIGEST: usize = 32;
 /// No honest payload comes near this; a larger length field is corrupt.
 const MAX_PAYLOAD: u64 = 1 << 30;

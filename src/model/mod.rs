@@ -131,6 +131,9 @@ struct AssemblyState {
     /// The rotors' loads at the start of the previous solver step, for the next step's
     /// extrapolation; none after a start, a flow-speed jump or a change of what is included.
     previous_rotor_loads: Option<HeldRotorLoads>,
+    /// The rated control's integral part of the pitch command [rad], one for both rotors
+    /// (0 without rated control).
+    pitch_integral: f64,
 }
 
 /// Functions of the state and the constants, kept so that neither the step nor the outputs
@@ -335,6 +338,7 @@ impl Simulation {
             fills: [inputs.fill_fore, inputs.fill_aft],
             wake_clock: 0.0,
             previous_rotor_loads: None,
+            pitch_integral: 0.0,
         };
         // The blades start at their commanded pitch: the static start balances the rotors
         // at it.
@@ -763,11 +767,13 @@ impl Simulation {
                 // Rated control pitches both rotors alike, on their mean speed: pitch apart,
                 // the rotor in the stronger flow would shed thrust and the pair yaw away.
                 let rate = self.p.parameters.blade_pitch_rate;
-                let speed = 0.5 * (self.rotors[0].speed() + self.rotors[1].speed());
-                let pitch = 0.5 * (self.rotors[0].pitch() + self.rotors[1].pitch());
+                let rated = self.rotors[0].params().rated.as_deref().map(|c| {
+                    let speed = 0.5 * (self.rotors[0].speed() + self.rotors[1].speed());
+                    let pitch = 0.5 * (self.rotors[0].pitch() + self.rotors[1].pitch());
+                    c.pitch_command(&mut self.x.pitch_integral, speed, pitch, dt)
+                });
                 for (r, input) in self.rotors.iter_mut().zip(self.inputs.blade_pitches()) {
-                    let command = r.rated_pitch_command(speed, pitch, dt).unwrap_or(input);
-                    r.advance_pitch(command, rate, dt);
+                    r.advance_pitch(rated.unwrap_or(input), rate, dt);
                 }
             }
             if self.includes(Part::Mooring) && self.p.parameters.internal_cable {

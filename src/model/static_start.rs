@@ -37,12 +37,14 @@ impl Simulation {
         for r in &mut self.rotors {
             r.balance(&motion);
         }
-        // Rated control pitches both rotors alike: they start at the mean of their balances.
+        // Rated control pitches both rotors alike: they start at the mean of their balances,
+        // its integral at the pitch it commands.
         if self.rotors[0].params().rated.is_some() {
             let pitch = 0.5 * (self.rotors[0].pitch() + self.rotors[1].pitch());
             for r in &mut self.rotors {
                 r.hold_rated_pitch(pitch, &motion);
             }
+            self.x.pitch_integral = pitch;
         }
         self.x.wake_clock = 0.0;
     }

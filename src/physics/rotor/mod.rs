@@ -88,8 +88,6 @@ pub struct RotorState {
     slope: Vec<f64>,
     /// The disc's mean axial induction at the last wake update.
     a_mean: f64,
-    /// The rated control's integral part of the pitch command [rad] (0 without it).
-    pitch_integral: f64,
 }
 
 impl RotorState {
@@ -160,7 +158,6 @@ impl Rotor {
             phi: vec![0.3; n],
             slope: vec![0.0; n],
             a_mean: 0.0,
-            pitch_integral: 0.0,
         };
         Self::with_state(p, state).expect("a state of the rotor's own element count")
     }

@@ -156,6 +156,15 @@ impl RatedControl {
         &self.schedule
     }
 
+    /// The pitch command [rad] after `dt` [s] of the speed `speed` [rad/s], with the gains of
+    /// the pitch `pitch` [rad], the PI's `integral` [rad] advanced: one for both rotors.
+    pub fn pitch_command(&self, integral: &mut f64, speed: f64, pitch: f64, dt: f64) -> f64 {
+        let error = speed - self.speed;
+        let (kp, ki) = self.gains(pitch);
+        *integral = (*integral + ki * error * dt).clamp(self.min_pitch, self.max_pitch);
+        (kp * error + *integral).clamp(self.min_pitch, self.max_pitch)
+    }
+
     /// The generator law's torque at spin `omega` [rad/s]: K·ω|ω| below the rated speed, the
     /// rated power's above it.
     #[inline]
@@ -187,31 +196,13 @@ impl Rotor {
         }
     }
 
-    /// The rated control's pitch command after `dt` [s] of the speed `speed` [rad/s], its
-    /// integral advanced, with the gains of the pitch `pitch` [rad]; none without rated
-    /// control.
-    pub fn rated_pitch_command(&mut self, speed: f64, pitch: f64, dt: f64) -> Option<f64> {
-        let r = self.p.rated.as_deref()?;
-        let error = speed - r.speed;
-        let (kp, ki) = r.gains(pitch);
-        let integral = (self.x.pitch_integral + ki * error * dt).clamp(r.min_pitch, r.max_pitch);
-        self.x.pitch_integral = integral;
-        Some((kp * error + integral).clamp(r.min_pitch, r.max_pitch))
-    }
-
-    /// The PI's integral part [rad].
-    pub fn pitch_integral(&self) -> f64 {
-        self.x.pitch_integral
-    }
-
     /// With rated control, after [`Rotor::balance`] at the fine pitch: if the law's balance
     /// lies above the rated speed, the pitch where the rotor holds the rated speed and torque
-    /// in `motion`, with the integral that commands it; a rotor below rated keeps its balance.
+    /// in `motion`; a rotor below rated keeps its balance.
     pub(super) fn balance_rated(&mut self, motion: &BodyMotion) {
         let Some(r) = self.p.rated.clone() else {
             return;
         };
-        self.x.pitch_integral = r.min_pitch;
         if self.x.speed <= r.speed {
             return;
         }
@@ -233,16 +224,14 @@ impl Rotor {
         self.x.pitch = pitch;
         self.x.speed = r.speed;
         self.x.generator_torque = r.torque;
-        self.x.pitch_integral = pitch;
         self.settle_wake(motion);
     }
 
-    /// With rated control, the blades at `pitch` with the integral that commands it, and the
-    /// wake settled for them in `motion`: the start both rotors share.
+    /// With rated control, the blades at `pitch` and the wake settled for them in `motion`:
+    /// the start both rotors share.
     pub fn hold_rated_pitch(&mut self, pitch: f64, motion: &BodyMotion) {
         if self.p.rated.is_some() && pitch != self.x.pitch {
             self.x.pitch = pitch;
-            self.x.pitch_integral = pitch;
             self.settle_wake(motion);
         }
     }
