@@ -1,17 +1,20 @@
 //! Generates the FMU interface from `modelDescription/variables.toml`, the one source of the
 //! variables, into OUT_DIR:
-//! - `modelDescription.xml` ([`model_description`]);
+//! - `modelDescription.xml` ([`model_description`]) and the FMI 3.0 FMU's
+//!   `modelDescription3.xml` ([`model_description3`]);
 //! - `variables.rs`: the value references, the variable table and each variable's slot, for the
 //!   FMI layer; `values.rs`: the mapping between the slots and the model's parameters and
 //!   inputs; `interface.rs`: the model's `Parameters` and `Inputs` with their `Default` (the
 //!   start values), their declared ranges and enumerations ([`rust_code`]);
 //! - `index.html`, the FMU's manual: the text of `docs/fmu_manual.md` with the figure
 //!   `documentation/frames.svg`, the frames of `docs/physics.md`, the variables grouped by part
-//!   and the works of `docs/sources.md` ([`documentation`]). The other files of
+//!   and the works of `docs/sources.md` ([`documentation`]); and `index3.html`, the FMI 3.0
+//!   FMU's, which the section "The FMI 3.0 interface" of `docs/fmi3.md` leads. The other files of
 //!   `documentation/` go into the FMU beside it (`cargo xtask fmu`).
 
 mod documentation;
 mod model_description;
+mod model_description3;
 #[path = "../src/design/quantity.rs"]
 mod quantity;
 mod rust_code;
@@ -27,6 +30,9 @@ const SEED_DESIGN: &str = "designs/seed.toml";
 /// The document that states the frames and sign conventions once, and the one of the sources.
 const PHYSICS_DOC: &str = "docs/physics.md";
 const SOURCES_DOC: &str = "docs/sources.md";
+/// The document of the FMI 3.0 FMU, whose section [`FMI3_SECTION`] leads that FMU's manual.
+const FMI3_DOC: &str = "docs/fmi3.md";
+const FMI3_SECTION: &str = "## The FMI 3.0 interface {#fmi3}";
 /// The hand-written files the FMU's documentation/ holds beside the generated index.html.
 const DOCUMENTATION_DIR: &str = "documentation";
 
@@ -110,6 +116,10 @@ struct Variable {
     /// and the variable's index; the model sees such an input or parameter as one array.
     #[serde(skip)]
     array: Option<(String, u32, u32)>,
+    /// Set by [`expand`]: the row's description before `{k}` and `{f}` were filled in, which
+    /// the FMI 3.0 model description gives the row's one array variable.
+    #[serde(skip)]
+    row_description: String,
 }
 
 #[derive(Deserialize, Clone)]
@@ -147,6 +157,7 @@ fn expand(rows: Vec<Variable>) -> Vec<Variable> {
                         .collect();
                     v.count = None;
                     v.array = Some((row.name.clone(), n, k));
+                    v.row_description = row.description.clone();
                     out.push(v);
                 }
             }
@@ -160,6 +171,7 @@ fn main() {
     println!("cargo:rerun-if-changed={SEED_DESIGN}");
     println!("cargo:rerun-if-changed={PHYSICS_DOC}");
     println!("cargo:rerun-if-changed={SOURCES_DOC}");
+    println!("cargo:rerun-if-changed={FMI3_DOC}");
     println!("cargo:rerun-if-changed={}", documentation::MANUAL_DOC);
     println!("cargo:rerun-if-changed={DOCUMENTATION_DIR}");
     println!("cargo:rerun-if-changed=build");
@@ -191,20 +203,36 @@ fn main() {
         "modelDescription.xml",
         model_description::xml(&table, &guid),
     );
+    write(
+        "modelDescription3.xml",
+        model_description3::xml(&table, &guid),
+    );
     write("variables.rs", rust_code::variables(&table, &guid));
     write("values.rs", rust_code::values(&table));
     write("interface.rs", rust_code::interface(&table));
-    let index = documentation::html(&documentation::Inputs {
-        table: &table,
-        guid: &guid,
-        manual: &manual,
-        frames: documentation::section(&physics, PHYSICS_DOC, "## Frames and signs"),
-        sources: documentation::section(&sources, SOURCES_DOC, "## 1. Sources"),
-        figure: &figure,
-        files: &files,
-        log_categories: &model_description::LOG_CATEGORIES,
-    });
-    write("index.html", index);
+    let fmi3 = read(FMI3_DOC);
+    let fmi3_section = documentation::section(&fmi3, FMI3_DOC, FMI3_SECTION);
+    // The FMI 3.0 FMU's manual: the FMI 3.0 section first, then the manual both share.
+    let first = manual.find("\n## ").expect("the manual has a section") + 1;
+    let manual3 = format!(
+        "{}{FMI3_SECTION}\n{}\n\n{}",
+        &manual[..first],
+        fmi3_section.trim(),
+        &manual[first..]
+    );
+    for (name, manual) in [("index.html", &manual), ("index3.html", &manual3)] {
+        let index = documentation::html(&documentation::Inputs {
+            table: &table,
+            guid: &guid,
+            manual,
+            frames: documentation::section(&physics, PHYSICS_DOC, "## Frames and signs"),
+            sources: documentation::section(&sources, SOURCES_DOC, "## 1. Sources"),
+            figure: &figure,
+            files: &files,
+            log_categories: &model_description::LOG_CATEGORIES,
+        });
+        write(name, index);
+    }
 }
 
 /// The start value of every design parameter: its key's value in the built-in design, in the

@@ -31,28 +31,8 @@ pub fn xml(t: &Table, guid: &str) -> String {
         esc(&m.model_identifier)
     )
     .unwrap();
-    s.push_str("  <UnitDefinitions>\n");
-    for u in &t.unit {
-        let base: String = u
-            .base
-            .iter()
-            .map(|(k, v)| format!(r#" {k}="{v}""#))
-            .collect();
-        writeln!(s, r#"    <Unit name="{}">"#, esc(&u.name)).unwrap();
-        writeln!(s, "      <BaseUnit{base}/>").unwrap();
-        for d in &u.display {
-            writeln!(
-                s,
-                r#"      <DisplayUnit name="{}" factor="{:?}" offset="{:?}"/>"#,
-                esc(&d.name),
-                d.factor,
-                d.offset
-            )
-            .unwrap();
-        }
-        s.push_str("    </Unit>\n");
-    }
-    s.push_str("  </UnitDefinitions>\n  <TypeDefinitions>\n");
+    s.push_str(&unit_definitions(t));
+    s.push_str("  <TypeDefinitions>\n");
     for u in &t.unit {
         writeln!(
             s,
@@ -150,6 +130,34 @@ pub fn xml(t: &Table, guid: &str) -> String {
         }
     }
     s.push_str("    </InitialUnknowns>\n  </ModelStructure>\n</fmiModelDescription>\n");
+    s
+}
+
+/// `<UnitDefinitions>`, which FMI 2.0 and 3.0 write alike.
+pub fn unit_definitions(t: &Table) -> String {
+    let mut s = String::new();
+    s.push_str("  <UnitDefinitions>\n");
+    for u in &t.unit {
+        let base: String = u
+            .base
+            .iter()
+            .map(|(k, v)| format!(r#" {k}="{v}""#))
+            .collect();
+        writeln!(s, r#"    <Unit name="{}">"#, esc(&u.name)).unwrap();
+        writeln!(s, "      <BaseUnit{base}/>").unwrap();
+        for d in &u.display {
+            writeln!(
+                s,
+                r#"      <DisplayUnit name="{}" factor="{:?}" offset="{:?}"/>"#,
+                esc(&d.name),
+                d.factor,
+                d.offset
+            )
+            .unwrap();
+        }
+        s.push_str("    </Unit>\n");
+    }
+    s.push_str("  </UnitDefinitions>\n");
     s
 }
 

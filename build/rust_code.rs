@@ -28,6 +28,22 @@ pub fn variables(t: &Table, guid: &str) -> String {
         cats.join(", ")
     )
     .unwrap();
+    writeln!(
+        s,
+        "/// The FMI 3.0 FMU's `time`, which FMI 2.0 does not declare.\npub const FMI3_TIME_VR: u32 = {};",
+        crate::model_description3::TIME_VR
+    )
+    .unwrap();
+    let arrays: Vec<String> = crate::model_description3::arrays(t)
+        .iter()
+        .map(|(vr, n)| format!("({vr}, {n})"))
+        .collect();
+    writeln!(
+        s,
+        "/// The FMI 3.0 FMU's arrays, the rows with a count: first value reference, length.\npub const FMI3_ARRAYS: &[(u32, u32)] = &[{}];",
+        arrays.join(", ")
+    )
+    .unwrap();
     s.push_str("/// Value references, one constant per variable.\npub mod vr {\n");
     for v in &t.variable {
         writeln!(s, "    pub const {}: u32 = {};", constant(v), v.vr).unwrap();

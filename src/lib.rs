@@ -7,5 +7,6 @@
 
 pub mod design;
 pub mod fmi;
+pub mod fmi3;
 pub mod model;
 pub mod physics;

@@ -20,6 +20,28 @@ fmi2SetRealInputDerivatives fmi2GetRealOutputDerivatives fmi2DoStep fmi2CancelSt
 fmi2GetRealStatus fmi2GetIntegerStatus fmi2GetBooleanStatus fmi2GetStringStatus
 """.split()
 
+# Every function of FMI 3.0's fmi3Functions.h: the same binary serves the FMI 3.0 FMU
+# (target/fmu/fmi3/, python/tests/test_fmi3.py), so it exports all of them.
+FMI3_FUNCTIONS = """
+fmi3GetVersion fmi3SetDebugLogging fmi3InstantiateModelExchange fmi3InstantiateCoSimulation
+fmi3InstantiateScheduledExecution fmi3FreeInstance fmi3EnterInitializationMode
+fmi3ExitInitializationMode fmi3EnterEventMode fmi3Terminate fmi3Reset
+fmi3GetFloat32 fmi3GetFloat64 fmi3GetInt8 fmi3GetUInt8 fmi3GetInt16 fmi3GetUInt16 fmi3GetInt32
+fmi3GetUInt32 fmi3GetInt64 fmi3GetUInt64 fmi3GetBoolean fmi3GetString fmi3GetBinary fmi3GetClock
+fmi3SetFloat32 fmi3SetFloat64 fmi3SetInt8 fmi3SetUInt8 fmi3SetInt16 fmi3SetUInt16 fmi3SetInt32
+fmi3SetUInt32 fmi3SetInt64 fmi3SetUInt64 fmi3SetBoolean fmi3SetString fmi3SetBinary fmi3SetClock
+fmi3GetNumberOfVariableDependencies fmi3GetVariableDependencies fmi3GetFMUState fmi3SetFMUState
+fmi3FreeFMUState fmi3SerializedFMUStateSize fmi3SerializeFMUState fmi3DeserializeFMUState
+fmi3GetDirectionalDerivative fmi3GetAdjointDerivative fmi3EnterConfigurationMode
+fmi3ExitConfigurationMode fmi3GetIntervalDecimal fmi3GetIntervalFraction fmi3GetShiftDecimal
+fmi3GetShiftFraction fmi3SetIntervalDecimal fmi3SetIntervalFraction fmi3SetShiftDecimal
+fmi3SetShiftFraction fmi3EvaluateDiscreteStates fmi3UpdateDiscreteStates
+fmi3EnterContinuousTimeMode fmi3CompletedIntegratorStep fmi3SetTime fmi3SetContinuousStates
+fmi3GetContinuousStateDerivatives fmi3GetEventIndicators fmi3GetContinuousStates
+fmi3GetNominalsOfContinuousStates fmi3GetNumberOfEventIndicators fmi3GetNumberOfContinuousStates
+fmi3EnterStepMode fmi3GetOutputDerivatives fmi3DoStep fmi3ActivateModelPartition
+""".split()
+
 
 def test_validate_fmu_finds_no_problems(fmu_path):
     assert validate_fmu(str(fmu_path)) == []
@@ -40,6 +62,13 @@ def test_binary_exports_all_fmi2_cs_functions(unzipdir, model_description):
     library = ctypes.CDLL(str(pathlib.Path(unzipdir, "binaries", "linux64", identifier + ".so")))
     missing = [name for name in FMI2_CS_FUNCTIONS if not hasattr(library, name)]
     assert missing == []
+
+
+def test_binary_exports_all_fmi3_functions(unzipdir, model_description):
+    assert len(FMI3_FUNCTIONS) == len(set(FMI3_FUNCTIONS)) == 75
+    identifier = model_description.coSimulation.modelIdentifier
+    library = ctypes.CDLL(str(pathlib.Path(unzipdir, "binaries", "linux64", identifier + ".so")))
+    assert [name for name in FMI3_FUNCTIONS if not hasattr(library, name)] == []
 
 
 def test_version_and_platform(new_slave):

@@ -2,7 +2,8 @@
 
 - binaries/linux64 needs no glibc symbol newer than 2.28 (RHEL 8, Ubuntu 20.04 and later load
   it): `objdump -T` lists the versions of the symbols it imports.
-- binaries/win64 exports the FMI 2.0 Co-Simulation API and imports only Windows' own DLLs (no
+- binaries/win64 exports the FMI 2.0 Co-Simulation API and FMI 3.0's (the FMI 3.0 FMU carries
+  the same DLL as binaries/x86_64-windows) and imports only Windows' own DLLs (no
   mingw runtime DLL to ship beside it), and run under Wine by a small C importer
   (tests/win64/importer.c, cross-compiled with mingw-w64) it gives linux64's results: every
   output of the default experiment within 1e-7 of its unit's scale, and of a turbulent one
@@ -28,7 +29,7 @@ import pytest
 from fmpy import simulate_fmu
 
 from conftest import ROOT
-from test_packaging import FMI2_CS_FUNCTIONS
+from test_packaging import FMI2_CS_FUNCTIONS, FMI3_FUNCTIONS
 from test_reference import unit_of
 
 GLIBC_FLOOR = (2, 28)
@@ -119,10 +120,10 @@ def pe_tables(dll: pathlib.Path) -> tuple[list[str], list[str]]:
     return exports, imports
 
 
-def test_win64_exports_the_fmi2_cs_api_and_imports_only_windows_dlls(win64):
+def test_win64_exports_the_fmi2_and_fmi3_apis_and_imports_only_windows_dlls(win64):
     exports, imports = pe_tables(win64)
-    assert len(FMI2_CS_FUNCTIONS) == 34
-    assert sorted(exports) == sorted(FMI2_CS_FUNCTIONS)
+    assert len(FMI2_CS_FUNCTIONS) + len(FMI3_FUNCTIONS) == 34 + 75
+    assert sorted(exports) == sorted(FMI2_CS_FUNCTIONS + FMI3_FUNCTIONS)
     foreign = [name for name in imports if name.lower() not in SYSTEM_DLLS and not API_SET.fullmatch(name.lower())]
     assert imports and foreign == [], f"binaries/win64 imports DLLs that Windows does not have: {foreign}"
 

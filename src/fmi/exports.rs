@@ -1,93 +1,25 @@
 //! The 34 functions of an FMI 2.0 Co-Simulation FMU with the C ABI. Each one goes through
-//! [`call`]: a null check, the allowed-state check of the state machine in one place, a panic
-//! guard, and a log line for every status other than fmi2OK.
+//! [`call`] ([`guard::call`]): a null check, the allowed-state check of the state machine in
+//! one place, a panic guard, and a log line for every status other than fmi2OK.
 #![allow(non_snake_case)]
 #![allow(clippy::missing_safety_doc)]
 
+use super::fmu_state;
+use super::guard::{self, slice, slice_mut, text, Outcome};
 use super::instance::Instance;
-use super::logger::{echo, Logger, CATEGORY_CALLS};
-use super::snapshot::Snapshot;
-use super::state::{Call, State};
+use super::logger::{echo, Logger, Sink};
+use super::state::Call;
 use super::types::*;
 use super::uri::resource_path;
 use super::variables::{VarType, GUID};
 use libc::{c_char, c_int, size_t};
 use std::ffi::CStr;
-use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::panic::catch_unwind;
 use std::ptr;
 
-type Outcome = Result<Status, String>;
-
-fn panic_text(p: &Box<dyn std::any::Any + Send>) -> String {
-    p.downcast_ref::<&str>()
-        .map(|s| s.to_string())
-        .or_else(|| p.downcast_ref::<String>().cloned())
-        .unwrap_or_else(|| "unknown panic".into())
-}
-
-/// Runs `f` on the instance behind `c` if `call` is allowed in its state.
+/// Runs `f` on the instance behind `c` if `which` is allowed in its state.
 unsafe fn call(c: Fmi2Component, which: Call, f: impl FnOnce(&mut Instance) -> Outcome) -> c_int {
-    if c.is_null() {
-        return Status::Error as c_int;
-    }
-    let inst = &mut *(c as *mut Instance);
-    if !which.allowed_in(inst.core.state) {
-        let msg = format!(
-            "illegal call sequence: not allowed in state {:?}",
-            inst.core.state
-        );
-        inst.report(Status::Error, which, &msg);
-        return Status::Error as c_int;
-    }
-    if inst.logger.is_enabled(CATEGORY_CALLS) {
-        inst.logger.log(Status::Ok, CATEGORY_CALLS, which.name());
-    }
-    match catch_unwind(AssertUnwindSafe(|| f(inst))) {
-        Ok(Ok(status)) => status as c_int,
-        Ok(Err(msg)) => {
-            inst.report(Status::Error, which, &msg);
-            Status::Error as c_int
-        }
-        Err(p) => {
-            inst.core.state = State::Fatal;
-            inst.report(
-                Status::Fatal,
-                which,
-                &format!("internal error: {}", panic_text(&p)),
-            );
-            Status::Fatal as c_int
-        }
-    }
-}
-
-/// A slice from a C array, which may be null only when empty.
-unsafe fn slice<'a, T>(p: *const T, n: size_t, what: &str) -> Result<&'a [T], String> {
-    if n == 0 {
-        Ok(&[])
-    } else if p.is_null() {
-        Err(format!("{what} is a null pointer"))
-    } else {
-        Ok(std::slice::from_raw_parts(p, n))
-    }
-}
-
-unsafe fn slice_mut<'a, T>(p: *mut T, n: size_t, what: &str) -> Result<&'a mut [T], String> {
-    if n == 0 {
-        Ok(&mut [])
-    } else if p.is_null() {
-        Err(format!("{what} is a null pointer"))
-    } else {
-        Ok(std::slice::from_raw_parts_mut(p, n))
-    }
-}
-
-/// A C string as UTF-8, or what is wrong with it, for "<argument> <reason>" messages.
-unsafe fn text<'a>(s: Fmi2String) -> Result<&'a str, &'static str> {
-    if s.is_null() {
-        Err("is a null pointer")
-    } else {
-        CStr::from_ptr(s).to_str().map_err(|_| "is not UTF-8")
-    }
+    guard::call(c, which, f)
 }
 
 #[no_mangle]
@@ -122,7 +54,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
             Err(_) if instance_name.is_null() => "".into(),
             Err(_) => CStr::from_ptr(instance_name).to_string_lossy(),
         };
-        let logger = Logger::new(*functions, &shown, logging_on != FMI2_FALSE);
+        let logger = Logger::new(Sink::Fmi2(*functions), &shown, logging_on != FMI2_FALSE);
         let refuse = |why: String| {
             logger.status(Status::Error, &format!("fmi2Instantiate: {why}"));
             ptr::null_mut()
@@ -156,7 +88,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
                 &format!("fmi2Instantiate: resourceLocation {why}; not needed"),
             );
         }
-        Box::into_raw(Box::new(Instance::new(logger, resources.ok()))) as Fmi2Component
+        Box::into_raw(Box::new(Instance::new(logger, resources.ok(), Call::name))) as Fmi2Component
     });
     result.unwrap_or(ptr::null_mut())
 }
@@ -376,44 +308,17 @@ pub unsafe extern "C" fn fmi2SetString(
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> c_int {
-    call(c, Call::GetFmuState, |inst| {
-        if state.is_null() {
-            return Err("FMUstate is a null pointer".into());
-        }
-        let snapshot = Snapshot::of(&inst.core);
-        if (*state).is_null() {
-            *state = Box::into_raw(Box::new(snapshot)) as Fmi2FmuState;
-        } else {
-            // The importer hands back a state of ours to be overwritten.
-            *((*state) as *mut Snapshot) = snapshot;
-        }
-        Ok(Status::Ok)
-    })
+    call(c, Call::GetFmuState, |inst| fmu_state::get(inst, state))
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetFMUstate(c: Fmi2Component, state: Fmi2FmuState) -> c_int {
-    call(c, Call::SetFmuState, |inst| {
-        if state.is_null() {
-            return Err("FMUstate is a null pointer".into());
-        }
-        inst.core = (*(state as *const Snapshot)).restore(&inst.core)?;
-        Ok(Status::Ok)
-    })
+    call(c, Call::SetFmuState, |inst| fmu_state::set(inst, state))
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2FreeFMUstate(c: Fmi2Component, state: *mut Fmi2FmuState) -> c_int {
-    call(c, Call::FreeFmuState, |_| {
-        if state.is_null() {
-            return Err("FMUstate is a null pointer".into());
-        }
-        if !(*state).is_null() {
-            drop(Box::from_raw((*state) as *mut Snapshot));
-            *state = ptr::null_mut();
-        }
-        Ok(Status::Ok)
-    })
+    call(c, Call::FreeFmuState, |_| fmu_state::free(state))
 }
 
 #[no_mangle]
@@ -423,11 +328,7 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
     size: *mut size_t,
 ) -> c_int {
     call(c, Call::SerializedFmuStateSize, |_| {
-        if state.is_null() || size.is_null() {
-            return Err("FMUstate or size is a null pointer".into());
-        }
-        *size = (*(state as *const Snapshot)).serialize()?.len();
-        Ok(Status::Ok)
+        fmu_state::size(state, size)
     })
 }
 
@@ -439,19 +340,7 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     size: size_t,
 ) -> c_int {
     call(c, Call::SerializeFmuState, |_| {
-        if state.is_null() {
-            return Err("FMUstate is a null pointer".into());
-        }
-        let blob = (*(state as *const Snapshot)).serialize()?;
-        if size != blob.len() {
-            return Err(format!(
-                "buffer of {size} bytes for a state of {} bytes",
-                blob.len()
-            ));
-        }
-        let out = slice_mut(bytes as *mut u8, size, "serializedState")?;
-        out.copy_from_slice(&blob);
-        Ok(Status::Ok)
+        fmu_state::serialize(state, bytes as *mut u8, size)
     })
 }
 
@@ -463,16 +352,7 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     state: *mut Fmi2FmuState,
 ) -> c_int {
     call(c, Call::DeserializeFmuState, |_| {
-        if state.is_null() {
-            return Err("FMUstate is a null pointer".into());
-        }
-        let snapshot = Snapshot::deserialize(slice(bytes as *const u8, size, "serializedState")?)?;
-        if (*state).is_null() {
-            *state = Box::into_raw(Box::new(snapshot)) as Fmi2FmuState;
-        } else {
-            *((*state) as *mut Snapshot) = snapshot;
-        }
-        Ok(Status::Ok)
+        fmu_state::deserialize(bytes as *const u8, size, state)
     })
 }
 

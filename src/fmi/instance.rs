@@ -15,6 +15,9 @@ use std::path::PathBuf;
 
 pub struct Instance {
     pub logger: Logger,
+    /// The name of a call's function in the API the instance was made through (FMI 2.0's
+    /// [`Call::name`] or FMI 3.0's), for the messages the instance logs itself.
+    names: fn(Call) -> &'static str,
     pub resources: Option<PathBuf>,
     pub core: Core,
     /// `design_file` and `current_profile_file` as fmi2GetString hands them out: valid until
@@ -64,9 +67,14 @@ fn check_order(k: usize, order: i32, higher: &str) -> Result<(), String> {
 }
 
 impl Instance {
-    pub fn new(logger: Logger, resources: Option<PathBuf>) -> Self {
+    pub fn new(
+        logger: Logger,
+        resources: Option<PathBuf>,
+        names: fn(Call) -> &'static str,
+    ) -> Self {
         Instance {
             logger,
+            names,
             resources,
             core: Core::new(),
             strings_c: Default::default(),
@@ -447,7 +455,10 @@ impl Instance {
             self.logger.log(
                 Status::Ok,
                 CATEGORY_EVENTS,
-                "fmi2ExitInitializationMode: depth_control is on: the PI controller sets both fill commands from the depth error from now on, and fill_fore and fill_aft are ignored (the start is their static equilibrium)",
+                &format!(
+                    "{}: depth_control is on: the PI controller sets both fill commands from the depth error from now on, and fill_fore and fill_aft are ignored (the start is their static equilibrium)",
+                    self.name_of(Call::ExitInitializationMode)
+                ),
             );
         }
         match self.core.start_warning.take() {
@@ -476,7 +487,8 @@ impl Instance {
                 false => format!("{t0} to {t1} s"),
             };
             let message = format!(
-                "fmi2ExitInitializationMode: the current is the profile of {:?}, {d0} to {d1} m deep, {span}: {ignored}",
+                "{}: the current is the profile of {:?}, {d0} to {d1} m deep, {span}: {ignored}",
+                self.name_of(Call::ExitInitializationMode),
                 self.core.current_profile_file
             );
             self.logger.log(Status::Ok, CATEGORY_EVENTS, &message);
@@ -485,7 +497,8 @@ impl Instance {
             let s = w.spec();
             let f: Vec<f64> = w.components().map(|c| c.frequency).collect();
             let message = format!(
-                "fmi2ExitInitializationMode: waves: JONSWAP Hs {} m, Tp {} s, gamma {}, heading {} rad, seed {}, {} components from {:.4} to {:.4} Hz over {} m of water",
+                "{}: waves: JONSWAP Hs {} m, Tp {} s, gamma {}, heading {} rad, seed {}, {} components from {:.4} to {:.4} Hz over {} m of water",
+                self.name_of(Call::ExitInitializationMode),
                 s.significant_height,
                 s.peak_period,
                 s.gamma,
@@ -514,7 +527,8 @@ impl Instance {
         };
         let message = if !from_file && values.iter().all(|v| v.origin == Origin::BuiltIn) {
             format!(
-                "fmi2ExitInitializationMode: design \"{}\" from {source}, every design parameter at its start value",
+                "{}: design \"{}\" from {source}, every design parameter at its start value",
+                self.name_of(Call::ExitInitializationMode),
                 design.name
             )
         } else {
@@ -533,7 +547,8 @@ impl Instance {
                 })
                 .collect();
             format!(
-                "fmi2ExitInitializationMode: design \"{}\" from {source}; design parameters: {}",
+                "{}: design \"{}\" from {source}; design parameters: {}",
+                self.name_of(Call::ExitInitializationMode),
                 design.name,
                 each.join(", ")
             )
@@ -654,9 +669,18 @@ impl Instance {
         self.core.simulation.as_ref().map(|s| s.time())
     }
 
-    /// Logs a message of `status` for `call`.
+    /// Logs a message of `status` for `call`, under the name of its function in this
+    /// instance's API.
     pub fn report(&self, status: Status, call: Call, message: &str) {
-        self.logger
-            .status(status, &format!("{}: {message}", call.name()));
+        self.report_as(status, self.name_of(call), message);
+    }
+
+    fn name_of(&self, call: Call) -> &'static str {
+        (self.names)(call)
+    }
+
+    /// Logs a message of `status` for the function `name`.
+    pub fn report_as(&self, status: Status, name: &str, message: &str) {
+        self.logger.status(status, &format!("{name}: {message}"));
     }
 }

@@ -1,7 +1,9 @@
-//! Messages to the importer's logger callback, filtered by the enabled log categories.
+//! Messages to the importer's logger callback, filtered by the enabled log categories: one
+//! core for both APIs, which differ only in the callback's signature ([`Sink`]).
 
 use super::types::{CallbackFunctions, Status};
 use super::variables::LOG_CATEGORIES;
+use crate::fmi3::types::LogMessage;
 use std::ffi::CString;
 
 pub const CATEGORY_EVENTS: &str = "logEvents";
@@ -28,8 +30,19 @@ pub fn echo(s: &str) -> String {
     format!("{shown:?}{rest}")
 }
 
+/// Where messages go: FMI 2.0's variadic fmi2CallbackLogger, or FMI 3.0's
+/// fmi3LogMessageCallback, which takes the message as it is and no instance name.
+#[derive(Clone, Copy)]
+pub enum Sink {
+    Fmi2(CallbackFunctions),
+    Fmi3 {
+        log: Option<LogMessage>,
+        environment: *mut libc::c_void,
+    },
+}
+
 pub struct Logger {
-    callbacks: CallbackFunctions,
+    sink: Sink,
     /// The name the importer gave, passed back as the callback's instanceName, and as it
     /// leads every message: cut, so that a long name does not lengthen every line.
     instance_name: CString,
@@ -46,9 +59,9 @@ impl Logger {
     /// The status categories (warnings, errors, fatal) are on from the start; `logEvents`, whose
     /// messages are fmi2OK, and the debug category `logCalls` follow `logging_on`, as the
     /// Reference FMUs' do: an importer that asks for no logging sees only what went wrong.
-    pub fn new(callbacks: CallbackFunctions, instance_name: &str, logging_on: bool) -> Self {
+    pub fn new(sink: Sink, instance_name: &str, logging_on: bool) -> Self {
         let mut logger = Logger {
-            callbacks,
+            sink,
             instance_name: c_string(instance_name),
             shown_name: {
                 let (shown, rest) = cut(instance_name);
@@ -89,22 +102,34 @@ impl Logger {
         if !self.is_enabled(category) {
             return;
         }
-        let Some(logger) = self.callbacks.logger else {
-            return;
-        };
         let category = c_string(category);
         let text = c_string(&format!("[{}] {}", self.shown_name, message));
-        // SAFETY: the importer handed us this callback for the lifetime of the instance; all
-        // strings are NUL-terminated and outlive the call, and the format consumes one string.
-        unsafe {
-            logger(
-                self.callbacks.component_environment,
-                self.instance_name.as_ptr(),
-                status as i32,
-                category.as_ptr(),
-                c"%s".as_ptr(),
-                text.as_ptr(),
-            );
+        match self.sink {
+            Sink::Fmi2(callbacks) => {
+                let Some(logger) = callbacks.logger else {
+                    return;
+                };
+                // SAFETY: the importer handed us this callback for the lifetime of the
+                // instance; all strings are NUL-terminated and outlive the call, and the
+                // format consumes one string.
+                unsafe {
+                    logger(
+                        callbacks.component_environment,
+                        self.instance_name.as_ptr(),
+                        status as i32,
+                        category.as_ptr(),
+                        c"%s".as_ptr(),
+                        text.as_ptr(),
+                    );
+                }
+            }
+            Sink::Fmi3 { log, environment } => {
+                let Some(log) = log else {
+                    return;
+                };
+                // SAFETY: as above; FMI 3.0's callback takes the message itself, no format.
+                unsafe { log(environment, status as i32, category.as_ptr(), text.as_ptr()) }
+            }
         }
     }
 

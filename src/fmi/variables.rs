@@ -56,8 +56,15 @@ include!(concat!(env!("OUT_DIR"), "/variables.rs"));
 pub const MODEL_DESCRIPTION_XML: &str =
     include_str!(concat!(env!("OUT_DIR"), "/modelDescription.xml"));
 
+/// The FMI 3.0 FMU's model description, generated from the same table.
+pub const MODEL_DESCRIPTION3_XML: &str =
+    include_str!(concat!(env!("OUT_DIR"), "/modelDescription3.xml"));
+
 /// The HTML documentation generated from the same table.
 pub const DOCUMENTATION_HTML: &str = include_str!(concat!(env!("OUT_DIR"), "/index.html"));
+
+/// The FMI 3.0 FMU's: the same, led by what is FMI 3.0's.
+pub const DOCUMENTATION3_HTML: &str = include_str!(concat!(env!("OUT_DIR"), "/index3.html"));
 
 /// Position of the variable with value reference `vr` in [`VARIABLES`].
 pub const fn index_of(vr: u32) -> Option<usize> {

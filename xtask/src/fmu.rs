@@ -13,7 +13,10 @@
 //!   in statically.
 
 use crate::{cargo, exec, root, setup, target_dir, Result};
-use dual_rotor_oct::fmi::variables::{DOCUMENTATION_HTML, MODEL_DESCRIPTION_XML, MODEL_IDENTIFIER};
+use dual_rotor_oct::fmi::variables::{
+    DOCUMENTATION3_HTML, DOCUMENTATION_HTML, MODEL_DESCRIPTION3_XML, MODEL_DESCRIPTION_XML,
+    MODEL_IDENTIFIER,
+};
 use std::io::Write;
 use std::path::PathBuf;
 use zip::write::SimpleFileOptions;
@@ -44,12 +47,14 @@ pub enum Binaries {
     Linux64,
 }
 
-/// Builds the FMU and returns its path.
+/// The FMI 2.0 platforms' names of the binaries and FMI 3.0's (§2.5.1.4: platform tuples).
+const LINUX64_DIRS: (&str, &str) = ("linux64", "x86_64-linux");
+const WIN64_DIRS: (&str, &str) = ("win64", "x86_64-windows");
+
+/// Builds the FMI 2.0 FMU, and beside it under `fmi3/` the FMI 3.0 FMU with the same binaries,
+/// which export both APIs; returns the FMI 2.0 FMU's path.
 pub fn run(binaries: Binaries) -> Result<PathBuf> {
-    let mut platforms = vec![(
-        format!("binaries/linux64/{MODEL_IDENTIFIER}.so"),
-        build_linux64()?,
-    )];
+    let mut platforms = vec![(LINUX64_DIRS, "so", build_linux64()?)];
     let win64 = match binaries {
         Binaries::Every => {
             setup::ensure_win64_toolchain()?;
@@ -59,10 +64,7 @@ pub fn run(binaries: Binaries) -> Result<PathBuf> {
         Binaries::Linux64 => false,
     };
     if win64 {
-        platforms.push((
-            format!("binaries/win64/{MODEL_IDENTIFIER}.dll"),
-            build_win64()?,
-        ));
+        platforms.push((WIN64_DIRS, "dll", build_win64()?));
     } else if binaries == Binaries::Available {
         eprintln!(
             "xtask: the FMU gets binaries/linux64 alone: the win64 toolchain is not installed \
@@ -70,20 +72,46 @@ pub fn run(binaries: Binaries) -> Result<PathBuf> {
         );
     }
 
+    let binaries = |fmi3: bool| -> Vec<(String, Vec<u8>)> {
+        platforms
+            .iter()
+            .map(|((dir2, dir3), ext, data)| {
+                let dir = if fmi3 { dir3 } else { dir2 };
+                (
+                    format!("binaries/{dir}/{MODEL_IDENTIFIER}.{ext}"),
+                    data.clone(),
+                )
+            })
+            .collect()
+    };
     let dir = target_dir().join("fmu");
-    std::fs::create_dir_all(&dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    let path = pack(
+        &dir,
+        (MODEL_DESCRIPTION_XML, DOCUMENTATION_HTML),
+        binaries(false),
+    )?;
+    pack(
+        &dir.join("fmi3"),
+        (MODEL_DESCRIPTION3_XML, DOCUMENTATION3_HTML),
+        binaries(true),
+    )?;
+    Ok(path)
+}
+
+/// Writes `dir/DualRotorOCT.fmu` with the model description and manual `(xml, html)`, the
+/// binaries, the other documentation files and the resources; returns its path.
+fn pack(
+    dir: &std::path::Path,
+    (xml, html): (&str, &str),
+    binaries: Vec<(String, Vec<u8>)>,
+) -> Result<PathBuf> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
     let path = dir.join(format!("{MODEL_IDENTIFIER}.fmu"));
     let mut entries: Vec<(String, Vec<u8>)> = vec![
-        (
-            "modelDescription.xml".into(),
-            MODEL_DESCRIPTION_XML.as_bytes().to_vec(),
-        ),
-        (
-            "documentation/index.html".into(),
-            DOCUMENTATION_HTML.as_bytes().to_vec(),
-        ),
+        ("modelDescription.xml".into(), xml.as_bytes().to_vec()),
+        ("documentation/index.html".into(), html.as_bytes().to_vec()),
     ];
-    entries.extend(platforms);
+    entries.extend(binaries);
     entries.extend(files_of(DOCUMENTATION_DIR, DOCUMENTATION_DIR)?);
     for dir in RESOURCE_DIRS {
         entries.extend(files_of(dir, &format!("resources/{dir}"))?);
@@ -175,7 +203,7 @@ fn files_of(from: &str, to: &str) -> Result<Vec<(String, Vec<u8>)>> {
     Ok(files)
 }
 
-fn write_zip(path: &PathBuf, entries: &[(String, Vec<u8>)]) -> zip::result::ZipResult<()> {
+fn write_zip(path: &std::path::Path, entries: &[(String, Vec<u8>)]) -> zip::result::ZipResult<()> {
     let mut zip = zip::ZipWriter::new(std::fs::File::create(path)?);
     let options = SimpleFileOptions::default()
         .compression_method(zip::CompressionMethod::Deflated)
