@@ -8,68 +8,19 @@
 //! pair starts from an instance of its own, driven into the state afresh through the FMI 3.0
 //! functions themselves.
 
+mod capi3;
+
+use capi3::*;
 use dual_rotor_oct::fmi::variables::{vr, GUID};
 use dual_rotor_oct::fmi3::exports::*;
 use dual_rotor_oct::fmi3::types::*;
 use dual_rotor_oct::fmi3::unsupported::*;
 use libc::{c_char, c_int, size_t};
-use std::collections::HashMap;
-use std::ffi::{CStr, CString};
 use std::ptr;
-use std::sync::Mutex;
-
-const OK: c_int = 0;
-const ERROR: c_int = 3;
-
-/// Every message, by the instance name that leads it ("[name] …"). Tests run on parallel
-/// threads, so each uses instance names of its own.
-static LOG: Mutex<Option<HashMap<String, Vec<(c_int, String)>>>> = Mutex::new(None);
-
-unsafe extern "C" fn capture(
-    _env: Fmi3InstanceEnvironment,
-    status: c_int,
-    _category: Fmi3String,
-    message: Fmi3String,
-) {
-    // No assertion here: a panic cannot unwind out of an extern "C" function.
-    let text = CStr::from_ptr(message).to_string_lossy().into_owned();
-    let name = text
-        .strip_prefix('[')
-        .and_then(|t| t.split_once(']'))
-        .map_or(String::new(), |(n, _)| n.to_string());
-    let mut log = LOG.lock().unwrap_or_else(|e| e.into_inner());
-    log.get_or_insert_with(HashMap::new)
-        .entry(name)
-        .or_default()
-        .push((status, text));
-}
-
-fn take_log(name: &str) -> Vec<(c_int, String)> {
-    let mut log = LOG.lock().unwrap_or_else(|e| e.into_inner());
-    log.as_mut()
-        .and_then(|m| m.remove(name))
-        .unwrap_or_default()
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum St {
-    Instantiated,
-    InitializationMode,
-    StepMode,
-    Terminated,
-    Error,
-}
-
-const COLUMNS: [St; 5] = [
-    St::Instantiated,
-    St::InitializationMode,
-    St::StepMode,
-    St::Terminated,
-    St::Error,
-];
 
 /// "x" where the function may be called. Error is where a call answered fmi3Error, here a
-/// failed step: only reading, the FMU state, logging, reset and freeing remain (§2.3.1).
+/// failed step: only reading, the FMU state, logging, reset and freeing remain (§2.2.3). FMI
+/// 3.0 reads start values in Instantiated too (§2.3.2), which FMI 2.0 does not.
 #[rustfmt::skip]
 const TABLE: [(&str, &str); 21] = [
     //                                 inst init step term err
@@ -78,10 +29,10 @@ const TABLE: [(&str, &str); 21] = [
     ("fmi3ExitInitializationMode",    ".    x    .    .    ."),
     ("fmi3Terminate",                 ".    .    x    .    ."),
     ("fmi3Reset",                     "x    x    x    x    x"),
-    ("fmi3GetFloat64",                ".    x    x    x    x"),
-    ("fmi3GetInt32",                  ".    x    x    x    x"),
-    ("fmi3GetBoolean",                ".    x    x    x    x"),
-    ("fmi3GetString",                 ".    x    x    x    x"),
+    ("fmi3GetFloat64",                "x    x    x    x    x"),
+    ("fmi3GetInt32",                  "x    x    x    x    x"),
+    ("fmi3GetBoolean",                "x    x    x    x    x"),
+    ("fmi3GetString",                 "x    x    x    x    x"),
     ("fmi3SetFloat64",                "x    x    x    .    ."),
     ("fmi3SetInt32",                  "x    x    x    .    ."),
     ("fmi3SetBoolean",                "x    x    x    .    ."),
@@ -100,109 +51,6 @@ fn allowed(call: &str, state: St) -> bool {
     let (_, row) = TABLE.iter().find(|(n, _)| *n == call).unwrap();
     let col = COLUMNS.iter().position(|&s| s == state).unwrap();
     row.split_whitespace().nth(col).unwrap() == "x"
-}
-
-fn c(s: &str) -> CString {
-    CString::new(s).unwrap()
-}
-
-fn instantiate(name: &str) -> Fmi3Instance {
-    let (name, token) = (c(name), c(GUID));
-    let inst = unsafe {
-        fmi3InstantiateCoSimulation(
-            name.as_ptr(),
-            token.as_ptr(),
-            ptr::null(),
-            FMI3_FALSE,
-            FMI3_TRUE,
-            FMI3_FALSE,
-            FMI3_FALSE,
-            ptr::null(),
-            0,
-            ptr::null_mut(),
-            Some(capture),
-            None,
-        )
-    };
-    assert!(!inst.is_null());
-    inst
-}
-
-#[track_caller]
-fn ok(code: c_int) {
-    assert_eq!(code, OK);
-}
-
-/// A fresh instance in `state`, cheap to step: few cable segments and blade elements.
-fn reach(state: St, name: &str) -> Fmi3Instance {
-    let inst = instantiate(name);
-    unsafe {
-        let ints = [vr::CABLE_SEGMENTS, vr::BLADE_ELEMENTS];
-        ok(fmi3SetInt32(inst, ints.as_ptr(), 2, [8, 8].as_ptr(), 2));
-        if state == St::Error {
-            // Tanks full in still water, started 0.8 m above the seabed without the static
-            // start: the rotors' rims hit the seabed within the first steps, which fail.
-            let reals = [
-                vr::FILL_FORE,
-                vr::FILL_AFT,
-                vr::FLOW_SPEED,
-                vr::INITIAL_DEPTH,
-                vr::SEABED_DEPTH,
-            ];
-            let values = [1.0, 1.0, 0.0, 149.2, 150.0];
-            ok(fmi3SetFloat64(inst, reals.as_ptr(), 5, values.as_ptr(), 5));
-            let eq = vr::START_AT_EQUILIBRIUM;
-            ok(fmi3SetBoolean(inst, &eq, 1, &FMI3_FALSE, 1));
-        }
-        if state != St::Instantiated {
-            ok(fmi3EnterInitializationMode(inst, 0, 0.0, 0.0, 0, 0.0));
-        }
-        if matches!(state, St::StepMode | St::Terminated | St::Error) {
-            ok(fmi3ExitInitializationMode(inst));
-        }
-        if state == St::Terminated {
-            ok(fmi3Terminate(inst));
-        }
-        if state == St::Error {
-            let mut t = 0.0;
-            while step(inst, t) == OK {
-                t += 0.1;
-                assert!(t < 10.0, "the turbine did not reach the seabed in 10 s");
-            }
-        }
-    }
-    take_log(name);
-    inst
-}
-
-unsafe fn step(inst: Fmi3Instance, t: f64) -> c_int {
-    let (mut event, mut terminate, mut early, mut last) = (9u8, 9u8, 9u8, f64::NAN);
-    let s = fmi3DoStep(
-        inst,
-        t,
-        0.1,
-        FMI3_TRUE,
-        &mut event,
-        &mut terminate,
-        &mut early,
-        &mut last,
-    );
-    assert_eq!((event, terminate, early), (0, 0, 0));
-    s
-}
-
-/// The serialized FMU state of `inst` (its calls are allowed in every state).
-fn serialized(inst: Fmi3Instance) -> Vec<u8> {
-    unsafe {
-        let mut state: Fmi3FmuState = ptr::null_mut();
-        ok(fmi3GetFMUState(inst, &mut state));
-        let mut size: size_t = 0;
-        ok(fmi3SerializedFMUStateSize(inst, state, &mut size));
-        let mut blob = vec![0u8; size];
-        ok(fmi3SerializeFMUState(inst, state, blob.as_mut_ptr(), size));
-        ok(fmi3FreeFMUState(inst, &mut state));
-        blob
-    }
 }
 
 /// Calls `call` on `inst` with valid arguments.
@@ -393,7 +241,10 @@ fn unsupported_functions_answer_error_with_their_reason_in_every_state() {
             let inst = reach(state, &name);
             let before = serialized(inst);
             assert_eq!(f(inst), ERROR, "{call} in {state:?}");
-            let log = take_log(&name);
+            let log: Vec<_> = take_log(&name)
+                .into_iter()
+                .filter(|(s, _)| *s == ERROR)
+                .collect();
             assert_eq!(log.len(), 1, "{call} in {state:?}: {log:?}");
             let text = &log[0].1;
             assert!(text.starts_with(&format!("[{name}] {call}: ")), "{text}");

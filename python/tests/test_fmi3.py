@@ -218,20 +218,20 @@ ALLOWED = {
     "fmi3ExitInitializationMode": {"initialization"},
     "fmi3DoStep": {"step"},
     "fmi3Terminate": {"step"},
-    "fmi3GetFloat64": {"initialization", "step", "terminated"},
+    "fmi3GetFloat64": {"instantiated", "initialization", "step", "terminated"},
     "fmi3SetFloat64": {"instantiated", "initialization", "step"},
 }
 STATES = ["instantiated", "initialization", "step", "terminated"]
 
 
 def _calls(s, vr3):
-    depth, flow = vr3["depth"], vr3["flow_speed"]
+    flow = vr3["flow_speed"]
     return {
         "fmi3EnterInitializationMode": lambda: s.enterInitializationMode(),
         "fmi3ExitInitializationMode": lambda: s.exitInitializationMode(),
         "fmi3DoStep": lambda: s.doStep(0.0, 0.1),
         "fmi3Terminate": lambda: s.terminate(),
-        "fmi3GetFloat64": lambda: s.getFloat64([depth]),
+        "fmi3GetFloat64": lambda: s.getFloat64([flow]),
         "fmi3SetFloat64": lambda: s.setFloat64([flow], [1.7]),
     }
 
@@ -294,6 +294,12 @@ def test_bad_inputs_are_refused_and_change_nothing(slave3, vr3, case, name, call
     _in("step", s)
     s.doStep(0.0, 1.0)
     _refused(s, name, lambda: call(s, vr3), why)
+
+
+def test_instantiated_reads_start_values_but_no_outputs(slave3, vr3):
+    s = slave3("start-values")
+    assert s.getFloat64([vr3["flow_speed"]]) == [1.6]
+    _refused(s, "fmi3GetFloat64", lambda: s.getFloat64([vr3["depth"]]), "no value before fmi3EnterInitializationMode")
 
 
 def test_a_boolean_byte_other_than_0_or_1_is_refused(slave3, vr3):

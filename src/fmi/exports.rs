@@ -8,7 +8,7 @@ use super::fmu_state;
 use super::guard::{self, slice, slice_mut, text, Outcome};
 use super::instance::Instance;
 use super::logger::{echo, Logger, Sink};
-use super::state::Call;
+use super::state::{Call, State};
 use super::types::*;
 use super::uri::resource_path;
 use super::variables::{VarType, GUID};
@@ -16,6 +16,21 @@ use libc::{c_char, c_int, size_t};
 use std::ffi::CStr;
 use std::panic::catch_unwind;
 use std::ptr;
+
+/// FMI 2.0's state machine in [`guard::call`]'s terms.
+impl guard::Checked for Call {
+    fn name(self) -> &'static str {
+        Call::name(self)
+    }
+
+    fn allowed_in(self, state: State) -> bool {
+        Call::allowed_in(self, state)
+    }
+
+    fn state_name(state: State) -> String {
+        format!("{state:?}")
+    }
+}
 
 /// Runs `f` on the instance behind `c` if `which` is allowed in its state.
 unsafe fn call(c: Fmi2Component, which: Call, f: impl FnOnce(&mut Instance) -> Outcome) -> c_int {

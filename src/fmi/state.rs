@@ -90,20 +90,6 @@ const READABLE: u16 = mask(&[
 ]);
 const STATUS: u16 = mask(&[StepComplete, StepInProgress, StepFailed, Terminated]);
 
-impl super::guard::Checked for Call {
-    fn name(self) -> &'static str {
-        Call::name(self)
-    }
-
-    fn allowed_in(self, state: State) -> bool {
-        Call::allowed_in(self, state)
-    }
-
-    fn state_name(state: State) -> String {
-        format!("{state:?}")
-    }
-}
-
 impl Call {
     /// The FMI function name, for messages.
     pub fn name(self) -> &'static str {

@@ -12,8 +12,11 @@ use crate::fmi::fmu_state;
 use crate::fmi::guard::{self, slice, slice_mut, text, Outcome};
 use crate::fmi::instance::Instance;
 use crate::fmi::logger::{echo, Logger, Sink};
+use crate::fmi::state::State;
 use crate::fmi::types::Status;
-use crate::fmi::variables::{VarType, FMI3_TIME_VR, GUID, LOG_CATEGORIES};
+use crate::fmi::variables::{
+    index_of, Causality, VarType, FMI3_TIME_VR, GUID, LOG_CATEGORIES, VARIABLES,
+};
 use libc::{c_char, c_int, size_t};
 use std::ffi::CStr;
 use std::panic::catch_unwind;
@@ -205,6 +208,18 @@ unsafe fn get_values<T>(
         let vrs = expand(slice(vr, n, "valueReferences")?, n_values, ty, false)?;
         let out = slice_mut(value, n_values, "values")?;
         let table: Vec<u32> = vrs.iter().copied().filter(|&v| v != FMI3_TIME_VR).collect();
+        if inst.core.state == State::Instantiated {
+            let output = table
+                .iter()
+                .filter_map(|&v| index_of(v).map(|i| &VARIABLES[i]))
+                .find(|v| v.causality == Causality::Output);
+            if let Some(v) = output {
+                return Err(format!(
+                    "{} (vr {}) is an output: it has no value before fmi3EnterInitializationMode, only start values can be read in Instantiated",
+                    v.name, v.vr
+                ));
+            }
+        }
         let mut got = vec![0.0; table.len()];
         let status = inst.get(ty, &table, &mut got, |x| x)?;
         let time = inst.time().unwrap_or(inst.core.start_time);

@@ -56,7 +56,15 @@ const ALIVE: u16 = mask(&[
     Terminated,
     Error,
 ]);
-const READABLE: u16 = mask(&[InitializationMode, StepComplete, Terminated, Error]);
+/// Unlike FMI 2.0, FMI 3.0 lets Instantiated read the start values (§2.3.2); an output, which
+/// has none, is refused there for that reason (`exports.rs`).
+const READABLE: u16 = mask(&[
+    Instantiated,
+    InitializationMode,
+    StepComplete,
+    Terminated,
+    Error,
+]);
 const SETTABLE: u16 = mask(&[Instantiated, InitializationMode, StepComplete]);
 
 impl Call3 {
@@ -143,7 +151,7 @@ mod tests {
         assert!(!Call3::DoStep.allowed_in(Terminated));
         assert!(Call3::EnterInitializationMode.allowed_in(Instantiated));
         assert!(!Call3::EnterInitializationMode.allowed_in(StepComplete));
-        assert!(!Call3::GetFloat64.allowed_in(Instantiated));
+        assert!(Call3::GetFloat64.allowed_in(Instantiated));
         assert!(Call3::SetFloat64.allowed_in(Instantiated));
         assert!(!Call3::SetFloat64.allowed_in(Terminated));
         assert!(!Call3::Terminate.allowed_in(Instantiated));
