@@ -118,7 +118,12 @@ fn bad_value_references_and_counts_are_refused() {
     let mut out = [0.0f64; 32];
     let p = out.as_mut_ptr();
     let (cable, probe) = (vr::CABLE_X_0, vr::PROBE_X_0);
-    let cases: Vec<(&str, Box<dyn Fn(Fmi3Instance) -> c_int>, Vec<&str>)> = unsafe {
+    type Case = (
+        &'static str,
+        Box<dyn Fn(Fmi3Instance) -> c_int>,
+        Vec<&'static str>,
+    );
+    let cases: Vec<Case> = unsafe {
         vec![
             (
                 "unknown",

@@ -15,7 +15,7 @@ use dual_rotor_oct::fmi::variables::{vr, GUID};
 use dual_rotor_oct::fmi3::exports::*;
 use dual_rotor_oct::fmi3::types::*;
 use dual_rotor_oct::fmi3::unsupported::*;
-use libc::{c_char, c_int, size_t};
+use libc::{c_char, c_int};
 use std::ptr;
 
 /// "x" where the function may be called. Error is where a call answered fmi3Error, here a
@@ -174,8 +174,11 @@ fn error() {
     matrix(St::Error);
 }
 
+/// A call of one function, by its name.
+type Named = (&'static str, Box<dyn Fn(Fmi3Instance) -> c_int>);
+
 /// Each function of fmi3Functions.h this FMU has no use for, with arguments of the right kind.
-fn unsupported_calls() -> Vec<(&'static str, Box<dyn Fn(Fmi3Instance) -> c_int>)> {
+fn unsupported_calls() -> Vec<Named> {
     let n = ptr::null_mut();
     let vr = &vr::DEPTH as *const u32;
     unsafe {

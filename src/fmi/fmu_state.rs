@@ -1,5 +1,9 @@
 //! The FMU state calls of both APIs over the same [`Snapshot`] blobs: an FMU state an importer
 //! holds is a boxed Snapshot, whichever API made it.
+//!
+//! Safety, for every function here: each pointer is null or what the standard says it is, an
+//! FMU state this FMU made or a buffer of the given size, as the exports receive them.
+#![allow(clippy::missing_safety_doc)]
 
 use super::guard::{slice, slice_mut, Outcome};
 use super::instance::Instance;

@@ -1,6 +1,11 @@
 //! What every call that takes an instance goes through, in either API: a null check, the
 //! allowed-state check of the state machine in one place, a panic guard, and a log line for
 //! every status other than OK; and the checked views of the C arrays and strings it is passed.
+//!
+//! Safety, for every function here: each pointer is null or what the standard says it is (an
+//! instance of this FMU, an array of the given length, a NUL-terminated string), as the exports
+//! receive them.
+#![allow(clippy::missing_safety_doc)]
 
 use super::instance::Instance;
 use super::logger::CATEGORY_CALLS;

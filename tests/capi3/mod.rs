@@ -18,7 +18,8 @@ pub const ERROR: c_int = 3;
 
 /// Every message, by the instance name that leads it ("[name] …"). Tests run on parallel
 /// threads, so each uses instance names of its own.
-static LOG: Mutex<Option<HashMap<String, Vec<(c_int, String)>>>> = Mutex::new(None);
+type Log = HashMap<String, Vec<(c_int, String)>>;
+static LOG: Mutex<Option<Log>> = Mutex::new(None);
 
 pub unsafe extern "C" fn capture(
     _env: Fmi3InstanceEnvironment,
