@@ -16,6 +16,7 @@ from fmpy.fmi3 import FMU3Slave, fmi3Error, fmi3OK
 from fmpy.validation import validate_fmu
 
 from conftest import FMU_PATH, ROOT
+from test_documentation import DOCUMENTATION, REQUIRED_HEADINGS, link_problems, parse, repository_mentions
 
 FMU3_PATH = pathlib.Path(
     os.environ.get("DUAL_ROTOR_OCT_FMU3", ROOT / "target" / "fmu" / "fmi3" / "DualRotorOCT.fmu")
@@ -94,6 +95,20 @@ def test_it_holds_the_fmi2_binaries_under_fmi3_platform_tuples(fmu3_path):
         assert "binaries/x86_64-linux/DualRotorOCT.so" in got
         assert got == expected
         assert b"The FMI 3.0 interface" in fmi3.read("documentation/index.html")
+
+
+def test_its_manual_stands_alone_and_leads_with_fmi3(fmu3_path):
+    with zipfile.ZipFile(fmu3_path) as z:
+        archive = {name: z.read(name) for name in z.namelist()}
+    pages = {
+        n: parse(d.decode("utf-8")) for n, d in archive.items() if n.startswith(DOCUMENTATION) and n.endswith(".html")
+    }
+    assert link_problems(pages, set(archive)) == []
+    assert {n: h for n, p in pages.items() if (h := repository_mentions(" ".join(p.text)))} == {}
+    index = pages["documentation/index.html"]
+    headings = [text for tag, text in index.headings if tag in ("h2", "h3")]
+    assert headings[0] == "The FMI 3.0 interface"
+    assert [h for h in REQUIRED_HEADINGS if h not in headings] == []
 
 
 def test_arrays_are_the_count_rows(md3):
