@@ -5,7 +5,7 @@
 #![allow(clippy::missing_safety_doc)]
 
 use super::fmu_state;
-use super::guard::{self, slice, slice_mut, text, Outcome};
+use super::guard::{self, shown_name, slice, slice_mut, text, texts, Outcome};
 use super::instance::Instance;
 use super::logger::{echo, Logger, Sink};
 use super::state::{Call, State};
@@ -13,7 +13,6 @@ use super::types::*;
 use super::uri::resource_path;
 use super::variables::{VarType, GUID};
 use libc::{c_char, c_int, size_t};
-use std::ffi::CStr;
 use std::panic::catch_unwind;
 use std::ptr;
 
@@ -62,13 +61,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
             return ptr::null_mut();
         }
         let name = text(instance_name);
-        // Even a refusal is logged under a name: a name that is not UTF-8 as far as it can
-        // be read, so that the importer can still tell which of its instances failed.
-        let shown = match name {
-            Ok(n) => n.into(),
-            Err(_) if instance_name.is_null() => "".into(),
-            Err(_) => CStr::from_ptr(instance_name).to_string_lossy(),
-        };
+        let shown = shown_name(instance_name);
         let logger = Logger::new(Sink::Fmi2(*functions), &shown, logging_on != FMI2_FALSE);
         let refuse = |why: String| {
             logger.status(Status::Error, &format!("fmi2Instantiate: {why}"));
@@ -123,26 +116,9 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
     categories: *const Fmi2String,
 ) -> c_int {
     call(c, Call::SetDebugLogging, |inst| {
-        let on = logging_on != FMI2_FALSE;
-        let names = slice(categories, n, "categories")?;
-        let mut wanted = Vec::with_capacity(n);
-        // All names are checked before any takes effect: a refused call changes nothing.
-        for (k, &p) in names.iter().enumerate() {
-            let name = text(p).map_err(|why| format!("categories[{k}] {why}"))?;
-            if !super::variables::LOG_CATEGORIES.contains(&name) {
-                return Err(format!(
-                    "categories[{k}] {} is not a log category of this FMU",
-                    echo(name)
-                ));
-            }
-            wanted.push(name);
-        }
-        if wanted.is_empty() {
-            inst.logger.set_all(on);
-        }
-        for name in wanted {
-            inst.logger.set_category(name, on);
-        }
+        let names = texts(slice(categories, n, "categories")?, "categories")?;
+        inst.logger
+            .set_categories(logging_on != FMI2_FALSE, &names)?;
         Ok(Status::Ok)
     })
 }
@@ -313,10 +289,7 @@ pub unsafe extern "C" fn fmi2SetString(
     call(c, Call::SetString, |inst| {
         let vrs = slice(vr, n, "vr[]")?;
         let values = slice(value, n, "value[]")?;
-        let mut texts = Vec::with_capacity(values.len());
-        for (k, &s) in values.iter().enumerate() {
-            texts.push(text(s).map_err(|why| format!("value[{k}] {why}"))?);
-        }
+        let texts = texts(values, "value")?;
         inst.set_strings(vrs, &texts)
     })
 }

@@ -101,3 +101,23 @@ pub unsafe fn text<'a>(s: *const c_char) -> Result<&'a str, &'static str> {
         CStr::from_ptr(s).to_str().map_err(|_| "is not UTF-8")
     }
 }
+
+/// The C strings of `ptrs` as UTF-8, or which one is wrong and why (`what[k] <reason>`).
+pub unsafe fn texts<'a>(ptrs: &[*const c_char], what: &str) -> Result<Vec<&'a str>, String> {
+    let mut out = Vec::with_capacity(ptrs.len());
+    for (k, &p) in ptrs.iter().enumerate() {
+        out.push(text(p).map_err(|why| format!("{what}[{k}] {why}"))?);
+    }
+    Ok(out)
+}
+
+/// The instance name an importer passed, as far as it can be read: even a refused
+/// instantiation is logged under it, so that the importer can tell which of its instances
+/// failed.
+pub unsafe fn shown_name<'a>(name: *const c_char) -> std::borrow::Cow<'a, str> {
+    match text(name) {
+        Ok(n) => n.into(),
+        Err(_) if name.is_null() => "".into(),
+        Err(_) => CStr::from_ptr(name).to_string_lossy(),
+    }
+}

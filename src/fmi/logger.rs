@@ -89,6 +89,29 @@ impl Logger {
         }
     }
 
+    /// fmi2SetDebugLogging and fmi3SetDebugLogging: the named categories on or off, or all of
+    /// them if none is named. Every name is checked before any takes effect, so that a refused
+    /// call changes nothing.
+    pub fn set_categories(&mut self, on: bool, names: &[&str]) -> Result<(), String> {
+        if let Some((k, name)) = names
+            .iter()
+            .enumerate()
+            .find(|(_, n)| Self::category_index(n).is_none())
+        {
+            return Err(format!(
+                "categories[{k}] {} is not a log category of this FMU",
+                echo(name)
+            ));
+        }
+        if names.is_empty() {
+            self.set_all(on);
+        }
+        for name in names {
+            self.set_category(name, on);
+        }
+        Ok(())
+    }
+
     pub fn set_all(&mut self, on: bool) {
         self.enabled = [on; LOG_CATEGORIES.len()];
     }

@@ -9,16 +9,13 @@ use super::arrays::{expand, values_of};
 use super::state::{name_of, Call3};
 use super::types::*;
 use crate::fmi::fmu_state;
-use crate::fmi::guard::{self, slice, slice_mut, text, Outcome};
+use crate::fmi::guard::{self, shown_name, slice, slice_mut, text, texts, Outcome};
 use crate::fmi::instance::Instance;
 use crate::fmi::logger::{echo, Logger, Sink};
 use crate::fmi::state::State;
 use crate::fmi::types::Status;
-use crate::fmi::variables::{
-    index_of, Causality, VarType, FMI3_TIME_VR, GUID, LOG_CATEGORIES, VARIABLES,
-};
+use crate::fmi::variables::{index_of, Causality, VarType, FMI3_TIME_VR, GUID, VARIABLES};
 use libc::{c_char, c_int, size_t};
-use std::ffi::CStr;
 use std::panic::catch_unwind;
 use std::path::PathBuf;
 use std::ptr;
@@ -37,19 +34,15 @@ pub extern "C" fn fmi3GetVersion() -> *const c_char {
     c"3.0".as_ptr()
 }
 
-/// The logger of an instance about to be made, under the name the importer gave as far as it
-/// can be read, so that even a refusal says which of its instances failed.
+/// The logger of an instance about to be made, under the name the importer gave
+/// ([`shown_name`]).
 unsafe fn logger_for(
     instance_name: Fmi3String,
     logging_on: Fmi3Boolean,
     environment: Fmi3InstanceEnvironment,
     log: Option<LogMessage>,
 ) -> Logger {
-    let shown = match text(instance_name) {
-        Ok(n) => n.into(),
-        Err(_) if instance_name.is_null() => "".into(),
-        Err(_) => CStr::from_ptr(instance_name).to_string_lossy(),
-    };
+    let shown = shown_name(instance_name);
     let sink = Sink::Fmi3 { log, environment };
     Logger::new(sink, &shown, logging_on != FMI3_FALSE)
 }
@@ -134,26 +127,9 @@ pub unsafe extern "C" fn fmi3SetDebugLogging(
     categories: *const Fmi3String,
 ) -> c_int {
     call(c, Call3::SetDebugLogging, |inst| {
-        let on = logging_on != FMI3_FALSE;
-        let names = slice(categories, n, "categories")?;
-        let mut wanted = Vec::with_capacity(n);
-        // All names are checked before any takes effect: a refused call changes nothing.
-        for (k, &p) in names.iter().enumerate() {
-            let name = text(p).map_err(|why| format!("categories[{k}] {why}"))?;
-            if !LOG_CATEGORIES.contains(&name) {
-                return Err(format!(
-                    "categories[{k}] {} is not a log category of this FMU",
-                    echo(name)
-                ));
-            }
-            wanted.push(name);
-        }
-        if wanted.is_empty() {
-            inst.logger.set_all(on);
-        }
-        for name in wanted {
-            inst.logger.set_category(name, on);
-        }
+        let names = texts(slice(categories, n, "categories")?, "categories")?;
+        inst.logger
+            .set_categories(logging_on != FMI3_FALSE, &names)?;
         Ok(Status::Ok)
     })
 }
@@ -411,10 +387,7 @@ pub unsafe extern "C" fn fmi3SetString(
             true,
         )?;
         let values = slice(value, n_values, "values")?;
-        let mut texts = Vec::with_capacity(values.len());
-        for (k, &s) in values.iter().enumerate() {
-            texts.push(text(s).map_err(|why| format!("values[{k}] {why}"))?);
-        }
+        let texts = texts(values, "values")?;
         inst.set_strings(&vrs, &texts)
     })
 }

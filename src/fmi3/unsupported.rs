@@ -35,10 +35,7 @@ unsafe fn no_instance(
     log: Option<LogMessage>,
     why: &str,
 ) -> Fmi3Instance {
-    let shown = match crate::fmi::guard::text(instance_name) {
-        Ok(n) => n.to_string(),
-        Err(_) => String::new(),
-    };
+    let shown = crate::fmi::guard::shown_name(instance_name);
     let logger = Logger::new(Sink::Fmi3 { log, environment }, &shown, false);
     logger.status(Status::Error, &format!("{name}: {why}"));
     ptr::null_mut()
