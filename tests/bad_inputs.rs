@@ -255,7 +255,7 @@ fn boolean_values() {
                 "Boolean neither true nor false",
                 &t,
                 Status::Error,
-                &[v.name, &vr_text(v), "neither fmi2True"],
+                &[v.name, &vr_text(v), "neither true (1) nor false (0)"],
                 || unsafe { fmi2SetBoolean(t.inst, &v.vr, 1, &x) },
             );
         }

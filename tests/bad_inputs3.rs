@@ -279,7 +279,7 @@ fn a_boolean_byte_other_than_0_or_1_is_refused() {
             St::Instantiated,
             &format!("bool-{i}"),
             |inst| unsafe { fmi3SetBoolean(inst, &vr, 1, &2, 1) },
-            &["fmi3SetBoolean", &name, "neither"],
+            &["fmi3SetBoolean", &name, "neither true (1) nor false (0)"],
         );
     }
 }

@@ -273,7 +273,7 @@ pub unsafe extern "C" fn fmi2SetBoolean(
     n: size_t,
     value: *const Fmi2Boolean,
 ) -> c_int {
-    // Passed on as given: Instance::set refuses anything but fmi2True (1) and fmi2False (0).
+    // Passed on as given: Instance::set refuses anything but true (1) and false (0).
     set_values(c, Call::SetBoolean, VarType::Boolean, vr, n, value, |v| {
         v as f64
     })

@@ -117,7 +117,7 @@ impl Instance {
         // fmi2Boolean is an int: anything but the two constants is a master's bug, not "true".
         if v.ty == VarType::Boolean && x != 0.0 && x != 1.0 {
             return Err(format!(
-                "{} (vr {}): {x} is neither fmi2True (1) nor fmi2False (0)",
+                "{} (vr {}): {x} is neither true (1) nor false (0)",
                 v.name, v.vr
             ));
         }
