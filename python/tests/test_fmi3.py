@@ -15,12 +15,11 @@ from fmpy.fmi1 import FMICallException
 from fmpy.fmi3 import FMU3Slave, fmi3Error, fmi3OK
 from fmpy.validation import validate_fmu
 
-from conftest import FMU_PATH, ROOT
+from conftest import FMU_PATH
 from test_documentation import DOCUMENTATION, REQUIRED_HEADINGS, link_problems, parse, repository_mentions
 
-FMU3_PATH = pathlib.Path(
-    os.environ.get("DUAL_ROTOR_OCT_FMU3", ROOT / "target" / "fmu" / "fmi3" / "DualRotorOCT.fmu")
-)
+# `cargo xtask fmu` writes the FMI 3.0 FMU into fmi3/ beside the FMI 2.0 one.
+FMU3_PATH = pathlib.Path(os.environ.get("DUAL_ROTOR_OCT_FMU3", FMU_PATH.parent / "fmi3" / "DualRotorOCT.fmu"))
 # 20 minutes, the model description's default stop time and step.
 STOP, STEP = 1200.0, 0.1
 # A scalar of each kind of output the studies read, and an array.
