@@ -12,10 +12,11 @@ use std::time::Instant;
 
 /// The FMU's defaults (the variable table's start values) with `segments` and `turbulence`.
 fn parameters(segments: usize, turbulence: f64) -> Parameters {
-    let mut p = Parameters::default();
-    p.cable_segments = segments;
-    p.turbulence_intensity = turbulence;
-    p
+    Parameters {
+        cable_segments: segments,
+        turbulence_intensity: turbulence,
+        ..Parameters::default()
+    }
 }
 
 fn main() {

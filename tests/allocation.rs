@@ -37,10 +37,12 @@ static GLOBAL: Counting = Counting;
 #[test]
 fn stepping_allocates_nothing() {
     for (turbulence, control) in [(0.0, false), (0.1, true)] {
-        let mut p = Parameters::default();
-        p.turbulence_intensity = turbulence;
-        p.depth_control = control;
-        p.pump_rate = 0.023;
+        let p = Parameters {
+            turbulence_intensity: turbulence,
+            depth_control: control,
+            pump_rate: 0.023,
+            ..Parameters::default()
+        };
         let start = ALLOCATIONS.load(Ordering::Relaxed);
         let (mut sim, _) = Simulation::new(p, Inputs::default(), 0.0).unwrap();
         sim.advance(1.0).unwrap();

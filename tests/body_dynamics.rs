@@ -34,8 +34,10 @@ fn neutral_fills() -> (f64, f64) {
 /// The free body: the cable is built (so the start is well defined) and then unhooked; the
 /// fills are set past the inputs' range where the test asks for more than the chambers hold.
 fn simulation(fills: (f64, f64), flow: f64, step: f64) -> Simulation {
-    let mut p = Parameters::default();
-    p.solver_step = step;
+    let p = Parameters {
+        solver_step: step,
+        ..Parameters::default()
+    };
     free_body(p, fills, flow, true)
 }
 
@@ -279,8 +281,10 @@ fn reaching_the_seabed_stops_the_run_with_the_reason() {
     p.start_at_equilibrium = false;
     p.initial_depth = 200.0;
     p.seabed_depth = p.initial_depth + Design::seed().rotor.axis_depth + 10.0 + 1.0;
-    let mut still = Inputs::default();
-    still.flow_speed = 0.0;
+    let still = Inputs {
+        flow_speed: 0.0,
+        ..Inputs::default()
+    };
     let (mut sim, _) = Simulation::new(p, still, 0.0).unwrap();
     assert!((sim.lowest_point() - (sim.parameters().seabed_depth - 1.0)).abs() < 1e-9);
     let mut b = sim.body();
@@ -305,11 +309,13 @@ fn a_neutral_free_body_moves_with_the_waves_water() {
     // against a twin in calm water, whose slow drift (the hand-made neutral fills leave a
     // residue of net buoyancy) is taken out.
     let free = |wave_height: f64| {
-        let mut p = Parameters::default();
-        p.solver_step = 0.02;
-        p.initial_depth = 30.0;
-        p.wave_height = wave_height;
-        p.wave_period = 12.0;
+        let p = Parameters {
+            solver_step: 0.02,
+            initial_depth: 30.0,
+            wave_height,
+            wave_period: 12.0,
+            ..Parameters::default()
+        };
         free_body(p, neutral_fills(), 0.0, false)
     };
     // The body's acceleration over each 0.1 s step against the water's local acceleration

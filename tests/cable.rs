@@ -185,11 +185,12 @@ fn cable_energy_decays_and_never_grows() {
 
 /// The FMU's defaults (the variable table's start values) with `n` segments.
 fn parameters(n: usize, equilibrium: bool) -> Parameters {
-    let mut p = Parameters::default();
-    p.cable_segments = n;
-    p.seabed_depth = SEABED;
-    p.start_at_equilibrium = equilibrium;
-    p
+    Parameters {
+        cable_segments: n,
+        seabed_depth: SEABED,
+        start_at_equilibrium: equilibrium,
+        ..Parameters::default()
+    }
 }
 
 /// The seed's baseline: 1.6 m/s, both chambers half full.

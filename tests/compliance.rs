@@ -3,7 +3,6 @@
 //! start times, a legal step that would run for days, a long instance name repeated in every
 //! message, and an FMU state of other fixed parameters.
 
-#[allow(dead_code)]
 mod capi;
 
 use capi::*;

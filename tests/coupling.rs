@@ -17,11 +17,13 @@ fn internal() -> Simulation {
 
 /// The default case with the cable external, started where `reference` starts.
 fn external(reference: &Simulation, change: impl FnOnce(&mut Parameters)) -> Simulation {
-    let mut p = Parameters::default();
-    p.internal_cable = false;
     let o = reference.outputs();
-    p.initial_x = o.x;
-    p.initial_depth = o.depth;
+    let mut p = Parameters {
+        internal_cable: false,
+        initial_x: o.x,
+        initial_depth: o.depth,
+        ..Parameters::default()
+    };
     change(&mut p);
     Simulation::new(p, Inputs::default(), 0.0).unwrap().0
 }
@@ -68,8 +70,10 @@ fn the_torque_law_applied_from_outside_gives_the_internal_run() {
     // K·ω² from the rotor speed each step, held over the step (the internal law lags it by
     // 1.4 ms): the power and the speed must follow the internal generator's.
     let mut reference = internal();
-    let mut p = Parameters::default();
-    p.generator_control = GeneratorControl::External;
+    let p = Parameters {
+        generator_control: GeneratorControl::External,
+        ..Parameters::default()
+    };
     let mut sim = Simulation::new(p, Inputs::default(), 0.0).unwrap().0;
     let gain = Design::seed().generator.gain;
     let mut inputs = Inputs::default();
@@ -97,8 +101,10 @@ fn the_torque_law_applied_from_outside_gives_the_internal_run() {
 fn a_generator_that_lets_go_leaves_its_rotor_free_wheeling_at_a_finite_speed() {
     // Zero torque on both generators (a grid loss): the rotors run up to the tip-speed ratio
     // where their hydrodynamic torque vanishes, above the design ratio, and stay there.
-    let mut p = Parameters::default();
-    p.generator_control = GeneratorControl::External;
+    let p = Parameters {
+        generator_control: GeneratorControl::External,
+        ..Parameters::default()
+    };
     let mut sim = Simulation::new(p, Inputs::default(), 0.0).unwrap().0;
     let design = sim.outputs().rotors[0].tip_speed_ratio;
     let mut ratios = Vec::new();
@@ -129,8 +135,10 @@ fn a_generator_that_lets_go_leaves_its_rotor_free_wheeling_at_a_finite_speed() {
 fn an_external_generator_torque_shows_in_the_outputs_as_soon_as_it_is_set() {
     // The model description declares the generator torque and the power as depending directly
     // on the torque input: a read after a set must see it, from the start on.
-    let mut p = Parameters::default();
-    p.generator_control = GeneratorControl::External;
+    let p = Parameters {
+        generator_control: GeneratorControl::External,
+        ..Parameters::default()
+    };
     let mut sim = Simulation::new(p, Inputs::default(), 0.0).unwrap().0;
     assert_eq!(sim.outputs().rotors[0].generator_torque, 0.0);
     assert_eq!(sim.outputs().rotors[0].power, 0.0);

@@ -6,10 +6,11 @@ use dual_rotor_oct::physics::body::frames;
 
 /// The FMU's default parameters (the variable table's start values) with `shear`.
 fn sheared(shear: f64) -> Simulation {
-    let mut p = Parameters::default();
-    p.current_shear = shear;
-    let inputs = Inputs::default();
-    Simulation::new(p, inputs, 0.0).unwrap().0
+    let p = Parameters {
+        current_shear: shear,
+        ..Parameters::default()
+    };
+    Simulation::new(p, Inputs::default(), 0.0).unwrap().0
 }
 
 #[test]
@@ -35,9 +36,9 @@ fn hub_speeds_differ_by_the_shear_times_their_depth_difference() {
             assert!(measured < -0.03);
         }
         // The mean speed at each hub is the profile's.
-        for k in 0..2 {
-            let u = 1.6 - shear * (depth[k] - 75.0);
-            assert!((o.hub_flow_speed[k] - u).abs() < 1e-12);
+        for (d, speed) in depth.iter().zip(o.hub_flow_speed) {
+            let u = 1.6 - shear * (d - 75.0);
+            assert!((speed - u).abs() < 1e-12);
         }
     }
 }
@@ -78,9 +79,11 @@ fn sheared_equilibrium_sits_where_the_profile_says() {
 }
 
 fn turbulent(seed: u64) -> Simulation {
-    let mut p = Parameters::default();
-    p.turbulence_intensity = 0.1;
-    p.turbulence_seed = seed;
+    let p = Parameters {
+        turbulence_intensity: 0.1,
+        turbulence_seed: seed,
+        ..Parameters::default()
+    };
     Simulation::new(p, Inputs::default(), 0.0).unwrap().0
 }
 

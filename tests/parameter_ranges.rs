@@ -3,7 +3,6 @@
 //! where no static equilibrium exists and the run starts at `initial_depth`) and takes a first
 //! step. A range that promises what the model cannot do fails here.
 
-#[allow(dead_code)]
 mod capi;
 
 use capi::*;

@@ -120,8 +120,10 @@ fn flows_up_to_the_interface_limit_stay_stable() {
     // without the flow-dependent sub-step, 0.1 s steps diverged from 5.5 m/s. With it, every
     // accepted flow_speed runs; 10 m/s is beyond any ocean current.
     for speed in [4.0, 7.0, 10.0] {
-        let mut inputs = Inputs::default();
-        inputs.flow_speed = speed;
+        let inputs = Inputs {
+            flow_speed: speed,
+            ..Inputs::default()
+        };
         let (mut sim, _) = Simulation::new(Parameters::default(), inputs, 0.0).unwrap();
         let design = sim.outputs().rotors[0].tip_speed_ratio;
         run(&mut sim, 60.0, None, |_, _| {});
